@@ -1,0 +1,52 @@
+#pragma once
+// Core math types and constants.
+//
+// Conventions (DESIGN.md): right-handed, +y up, camera looks along -z in camera
+// space. Units are metres; angles are degrees in scene files and radians in code.
+// Colours are linear Rec.709 RGB. Shading math runs in double; Embree (float32)
+// is confined to accel/.
+#include <glm/glm.hpp>
+#include <glm/gtc/constants.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iosfwd>
+#include <numbers>
+
+namespace snell {
+
+using Vec2 = glm::dvec2;
+using Vec3 = glm::dvec3;
+using Vec4 = glm::dvec4;
+using Mat3 = glm::dmat3;
+using Mat4 = glm::dmat4;
+using Color = glm::dvec3;  // linear Rec.709 RGB
+
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kInvPi = std::numbers::inv_pi;
+
+constexpr double radians(double degrees) { return degrees * (kPi / 180.0); }
+constexpr double degrees(double radians) { return radians * (180.0 / kPi); }
+
+inline double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
+inline double maxComponent(const Color& c) { return std::max(c.r, std::max(c.g, c.b)); }
+inline bool isFinite(const Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Reflect wo (pointing away from the surface) about n: the mirror direction, also away.
+inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return 2.0 * glm::dot(wo, n) * n - wo; }
+
+// An orthonormal basis around a unit normal (Duff et al. 2017, "Building an
+// Orthonormal Basis, Revisited"): continuous except at n.z = -1 exactly.
+struct Frame {
+    Vec3 s, t, n;
+
+    static Frame fromNormal(const Vec3& n);
+    Vec3 toLocal(const Vec3& v) const { return {glm::dot(v, s), glm::dot(v, t), glm::dot(v, n)}; }
+    Vec3 toWorld(const Vec3& v) const { return s * v.x + t * v.y + n * v.z; }
+};
+
+std::ostream& operator<<(std::ostream& os, const Vec3& v);
+
+}  // namespace snell

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs snell's build and test dependencies from Debian 12 packages.
+# Idempotent: when every package is already installed it only checks and exits.
+set -euo pipefail
+
+packages=(
+    build-essential cmake ninja-build pkg-config
+    libembree-dev libglm-dev libopenimageio-dev openimageio-tools
+    libtinygltf-dev libtbb-dev libgtest-dev libbenchmark-dev
+    libcli11-dev nlohmann-json3-dev
+    # Debian's OpenImageIO CMake config names /usr/include/opencv4 as an include dir.
+    libopencv-core-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+    echo "setup: all ${#packages[@]} packages present"
+    exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "setup: installing ${missing[*]}"
+$SUDO apt-get update -qq
+$SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,74 @@
+#pragma once
+// The Embree 3 BVH over a Scene: the only place that talks to Embree (STYLE.md #11).
+//
+// Embree works in float32. To keep digits for geometry far from the world origin,
+// all coordinates are taken relative to a frame origin (the centre of the scene's
+// bounds) in double before they are rounded to float. Hits come back as a float
+// distance plus the primitive; refine.h turns them into exact double hit points.
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "snell/scene/scene.h"
+
+namespace snell {
+
+struct RayHit {
+    double t = 0.0;     // distance along the unit direction (float32 precision)
+    int object = -1;    // index into Scene::objects
+    int primitive = 0;  // triangle index within the object (0 for spheres)
+    Vec2 barycentric{0.0};  // Embree's (u, v) of the triangle
+};
+
+// A ray as Embree sees it, recorded for `snell bench` to replay through raw Embree.
+struct RecordedRay {
+    Vec3 origin;
+    Vec3 direction;
+    double tMax;
+    bool shadow;  // occlusion query rather than closest hit
+    int tag = 0;  // the caller's label (the integrators store their RayKind)
+};
+
+struct AccelStats {
+    double buildSeconds = 0.0;
+    std::size_t triangles = 0;
+    std::size_t spheres = 0;
+    std::size_t geometryBytes = 0;  // float vertex and index buffers handed to Embree
+};
+
+class Accel {
+public:
+    explicit Accel(const Scene& scene);
+    ~Accel();
+    Accel(const Accel&) = delete;
+    Accel& operator=(const Accel&) = delete;
+
+    // Closest hit along origin + t * direction for t in (0, tMax); direction unit length.
+    std::optional<RayHit> intersect(const Vec3& origin, const Vec3& direction, double tMax) const;
+    // Whether anything blocks the segment (0, tMax).
+    bool occluded(const Vec3& origin, const Vec3& direction, double tMax) const;
+
+    // Moves an exact surface point off its surface, to the side `direction` leaves on,
+    // by a few float32 ulps of the point's magnitude in the BVH frame plus the size of
+    // the primitive it lies on (after Wächter and Binder, Ray Tracing Gems ch. 6): the
+    // smallest offset that keeps a ray from finding its own surface again, never a
+    // fixed epsilon. The result is representable in float in the BVH frame.
+    Vec3 spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& direction,
+                     double featureSize) const;
+
+    // Traces recorded rays through plain rtcIntersect1 / rtcOccluded1, with no shading
+    // or bookkeeping; returns the number of hits (so the work cannot be optimised away).
+    std::size_t traceRaw(const std::vector<RecordedRay>& rays) const;
+
+    const AccelStats& stats() const { return stats_; }
+    const Vec3& frameOrigin() const { return frameOrigin_; }
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    Vec3 frameOrigin_{0.0};
+    AccelStats stats_;
+};
+
+}  // namespace snell

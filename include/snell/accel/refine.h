@@ -1,0 +1,30 @@
+#pragma once
+// Exact double-precision hit points from Embree's float hits (DESIGN.md, Numerics).
+//
+// Embree finds which primitive a ray hits; the distance is then recomputed against
+// the primitive's exact definition (sphere, box face plane, quad plane, triangle
+// plane) in double, so hit points are as accurate as the scene's own numbers.
+#include "snell/accel/accel.h"
+
+namespace snell {
+
+struct SurfaceHit {
+    double t = 0.0;    // exact distance along the ray's unit direction
+    Vec3 p{0.0};       // hit point, world space
+    Vec3 ng{0.0};      // geometric normal, unit, pointing out of the object
+    Vec3 ns{0.0};      // shading normal (interpolated), unit, on the same side as ng
+    Vec2 uv{0.0};      // surface parameterisation in [0, 1]^2
+    int object = -1;
+    int primitive = 0;
+    int material = 0;
+    double featureSize = 0.0;  // size of the primitive hit, metres (for ray offsets)
+};
+
+// Distance from origin along dir (unit) to the exact primitive nearest `tApprox`.
+double refineDistance(const Object& object, int primitive, const Vec3& origin, const Vec3& dir,
+                      double tApprox);
+
+// The exact hit of a ray whose Embree hit is `hit`.
+SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, const RayHit& hit);
+
+}  // namespace snell

@@ -1,0 +1,50 @@
+#pragma once
+// An RGB float image and its files: EXR is linear float32, PNG is sRGB-encoded 8-bit
+// (clamped after encoding). Files are written to a temporary name in the same folder
+// and renamed, so a failure never leaves a truncated image behind.
+#include <string>
+#include <vector>
+
+#include "snell/core/math.h"
+
+namespace snell {
+
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<float> pixels;  // linear RGB, row-major from the top-left, 3 floats a pixel
+
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), pixels(static_cast<std::size_t>(w) * h * 3, 0.0f) {}
+
+    Color at(int x, int y) const {
+        const std::size_t i = 3 * (static_cast<std::size_t>(y) * width + x);
+        return {pixels[i], pixels[i + 1], pixels[i + 2]};
+    }
+    void set(int x, int y, const Color& c) {
+        const std::size_t i = 3 * (static_cast<std::size_t>(y) * width + x);
+        pixels[i] = static_cast<float>(c.r);
+        pixels[i + 1] = static_cast<float>(c.g);
+        pixels[i + 2] = static_cast<float>(c.b);
+    }
+};
+
+// Extra string attributes stored in the file's metadata (EXR header, PNG text).
+struct ImageMetadata {
+    std::vector<std::pair<std::string, std::string>> attributes;
+};
+
+// The format follows the extension (.png or .exr, case-insensitive); anything else, an
+// unwritable folder or a failing write is a UserError and leaves no file behind.
+void writeImage(const std::string& path, const Image& image, const ImageMetadata& metadata = {});
+
+// Reads any format OpenImageIO reads, as linear float RGB (PNG/JPEG are decoded from sRGB).
+Image readImage(const std::string& path, ImageMetadata* metadata = nullptr);
+
+// Checks, before a long render, that `path` has a known extension and its folder is writable.
+void checkWritableImagePath(const std::string& path);
+
+double srgbEncode(double linear);
+double srgbDecode(double encoded);
+
+}  // namespace snell

@@ -1,0 +1,38 @@
+#pragma once
+// Rendering an image with the Whitted tracer: parallel over 16x16-pixel tiles with
+// TBB. Every pixel is a pure function of the scene, its coordinates and the seed, so
+// the image does not depend on the thread count or on the order tiles finish.
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "snell/image/image.h"
+#include "snell/integrators/whitted.h"
+
+namespace snell {
+
+struct RenderOptions {
+    int threads = 0;          // 0: all hardware threads
+    std::uint64_t seed = 0;   // keys the pixel jitter
+    bool recordRays = false;  // keep every ray for `snell bench`
+    bool timeRayKinds = false;  // measure time by ray kind (`snell bench`)
+    // Called from worker threads as tiles finish, with the fraction done in [0, 1].
+    std::function<void(double)> progress;
+};
+
+struct RenderResult {
+    Image image;
+    RayCounts counts;
+    double seconds = 0.0;
+    std::uint64_t nonFiniteSamples = 0;  // NaN/Inf samples dropped before the film
+    std::vector<RecordedRay> rays;       // when RenderOptions::recordRays, in tile order
+    std::array<std::uint64_t, kRayKinds> ticksByKind{};  // when RenderOptions::timeRayKinds
+};
+
+RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options);
+
+// Film position of sample `index` of `count` inside pixel (x, y): the pixel centre for
+// one sample, jittered strata otherwise (a k x k grid when count = k^2, else N-rooks).
+Vec2 pixelSamplePosition(int x, int y, int index, int count, std::uint64_t seed, int width);
+
+}  // namespace snell

@@ -1,0 +1,157 @@
+#pragma once
+// The scene as plain data in world space, after parsing, validation and defaults.
+//
+// One Scene feeds both renderers (ray tracer and rasterizer), so their images are
+// comparable pixel for pixel. Units: metres; angles are stored in radians (scene
+// files use degrees); colours are linear Rec.709 RGB. docs/scene-format.md lists
+// every key of the file format with its default and unit.
+#include <string>
+#include <vector>
+
+#include "snell/core/math.h"
+
+namespace snell {
+
+// Camera: a pinhole looking from `position` toward `target`.
+struct Camera {
+    Vec3 position{0.0, 1.0, 6.0};  // eye point, metres
+    Vec3 target{0.0, 1.0, 0.0};    // point looked at, metres
+    Vec3 up{0.0, 1.0, 0.0};        // approximate up direction (orthogonalised)
+    double verticalFov = radians(40.0);  // full vertical field of view, radians
+    int width = 640;               // image width, pixels
+    int height = 480;              // image height, pixels
+    int samplesPerPixel = 1;       // stratified jittered samples per pixel (1 = pixel centre)
+};
+
+// How direct light is turned into reflected light (DESIGN.md, "Reflection models").
+enum class ReflectionModel {
+    Lecture,   // I = Ka Ia + sum S I_l att [Kd (L.N) + Ks (R.V)^n], verbatim
+    Physical,  // Lambert Kd/pi + normalised Phong lobe Ks (n+2)/(2 pi) (R.V)^n, times E = I cos/r^2
+};
+
+enum class MaterialType {
+    Opaque,      // the reflection model only (plus optional mirror kr)
+    Dielectric,  // smooth glass: Snell refraction with Fresnel (issue: refraction)
+};
+
+// A material. Lecture parameters: Ka, Kd (RGB), Ks (scalar, independent of colour, as
+// the lecture says), n; Kr is the ideal mirror reflectance.
+struct Material {
+    std::string name;
+    MaterialType type = MaterialType::Opaque;
+    Color ka{0.1};        // ambient reflectance, RGB in [0, 1]
+    Color kd{0.7};        // diffuse reflectance, RGB in [0, 1] (rho of the physical model)
+    double ks = 0.0;      // specular reflectance, scalar in [0, 1]
+    double exponent = 32.0;  // Phong exponent n, >= 0
+    Color kr{0.0};        // ideal mirror reflectance, RGB in [0, 1]
+    Color emission{0.0};  // emitted radiance, W/(sr m^2) per channel
+    double ior = 1.5;     // dielectric: index of refraction inside the object
+    Color transmittance{1.0};  // dielectric: colour multiplying refracted light, [0, 1]
+    bool shadowTransmission = false;  // dielectric: let shadow rays pass, tinted, unrefracted
+};
+
+enum class LightType { Ambient, Point, Spot, Distant };
+
+// Distance attenuation att(r) of a point or spot light (DESIGN.md, "Lights").
+enum class Attenuation {
+    InverseSquare,  // 1 / r^2, r in metres: the physical law
+    Lecture,        // 1 / (r + K): the lecture's softened law, K in metres
+    None,           // 1
+};
+
+// Spot cone falloff inside the cutoff.
+enum class SpotFalloff {
+    Lecture,  // cos^p(theta), theta the angle from the spot axis, zero beyond the cutoff
+    Gltf,     // KHR_lights_punctual: smoothstep-like ramp between inner and outer cone
+};
+
+struct Light {
+    std::string name;
+    LightType type = LightType::Point;
+    // Ambient: Ia (radiance-like, unitless in the lecture model). Point and spot: radiant
+    // intensity I, W/sr. Distant: irradiance E, W/m^2 perpendicular to the beam. RGB.
+    Color intensity{1.0};
+    Vec3 position{0.0, 5.0, 0.0};     // point and spot, metres
+    Vec3 direction{0.0, -1.0, 0.0};   // spot axis / way a distant light travels (unit)
+    double cutoff = radians(30.0);    // spot half-angle of the cone, radians, (0, pi/2]
+    double falloffExponent = 1.0;     // spot p in cos^p(theta), lecture rule
+    SpotFalloff falloff = SpotFalloff::Lecture;
+    double innerCone = 0.0;           // spot inner half-angle for the glTF rule, radians
+    Attenuation attenuation = Attenuation::InverseSquare;
+    double lectureK = 1.0;            // K of 1/(r + K), metres
+};
+
+enum class ShapeType { Sphere, Box, Quad, Mesh };
+
+// A triangle mesh in world space (the object's transform already applied).
+struct Mesh {
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;  // per vertex, optional (empty: flat faces)
+    std::vector<Vec2> uvs;      // per vertex, optional
+    std::vector<glm::uvec3> triangles;
+};
+
+// Exact double-precision definitions kept beside the Embree geometry (DESIGN.md, Numerics).
+struct Sphere {
+    Vec3 center{0.0};
+    double radius = 1.0;
+};
+
+// An oriented box: centre, three orthonormal axes and half extents along them. A thin
+// box is the lecture's thick glass plate.
+struct Box {
+    Vec3 center{0.0};
+    Mat3 axes{1.0};  // columns: the box's local x, y, z axes in world space (unit)
+    Vec3 halfExtents{0.5};
+};
+
+// A parallelogram: corner + two edge vectors; normal = normalize(cross(edgeU, edgeV)).
+struct Quad {
+    Vec3 corner{-0.5, 0.0, 0.5};
+    Vec3 edgeU{1.0, 0.0, 0.0};
+    Vec3 edgeV{0.0, 0.0, -1.0};
+};
+
+struct Object {
+    std::string name;
+    ShapeType shape = ShapeType::Sphere;
+    int material = 0;  // index into Scene::materials
+    Sphere sphere;
+    Box box;
+    Quad quad;
+    Mesh mesh;  // only for ShapeType::Mesh
+};
+
+// Recursion limits of the Whitted tracer.
+struct TraceLimits {
+    int maxDepth = 8;               // bounces of mirror reflection / refraction
+    double minContribution = 1e-4;  // stop a branch whose throughput falls below this
+};
+
+struct Scene {
+    std::string source;  // file name, or "<default>"
+    Camera camera;
+    ReflectionModel model = ReflectionModel::Lecture;
+    Color background{0.0};  // radiance of rays that escape, RGB
+    double outsideIor = 1.0;  // index of the medium around every object
+    TraceLimits limits;
+    std::vector<Material> materials;
+    std::vector<Object> objects;
+    std::vector<Light> lights;
+};
+
+const char* toString(LightType);
+const char* toString(ShapeType);
+const char* toString(ReflectionModel);
+const char* toString(Attenuation);
+
+// Tessellation shared by mesh generators and the rasterizer: a UV sphere of
+// `rings` x `segments` quads (2 triangles each, fans at the poles), smooth normals.
+Mesh tessellateSphere(const Sphere& sphere, int rings, int segments);
+// The 12 triangles of a box, 4 separate vertices per face with the face normal, so
+// faces stay flat; triangle 2k and 2k+1 are face k (order: -x, +x, -y, +y, -z, +z).
+Mesh tessellateBox(const Box& box);
+// The 2 triangles of a quad.
+Mesh tessellateQuad(const Quad& quad);
+
+}  // namespace snell

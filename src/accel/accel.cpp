@@ -1,0 +1,198 @@
+#include "snell/accel/accel.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <limits>
+
+#include "snell/core/error.h"
+
+namespace snell {
+
+namespace {
+
+void reportEmbreeError(void*, RTCError code, const char* message) {
+    // Embree errors are bugs in how snell drives it, not user errors.
+    checkFailed("Embree call succeeded", __FILE__, __LINE__,
+                "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : ""));
+}
+
+// Bounds of everything in the scene, to centre the float frame on it.
+Vec3 sceneCentre(const Scene& scene) {
+    Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    auto grow = [&](const Vec3& p) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    };
+    for (const Object& o : scene.objects) {
+        switch (o.shape) {
+            case ShapeType::Sphere:
+                grow(o.sphere.center - o.sphere.radius);
+                grow(o.sphere.center + o.sphere.radius);
+                break;
+            case ShapeType::Box:
+                for (const Vec3& p : tessellateBox(o.box).positions) grow(p);
+                break;
+            case ShapeType::Quad:
+                for (const Vec3& p : tessellateQuad(o.quad).positions) grow(p);
+                break;
+            case ShapeType::Mesh:
+                for (const Vec3& p : o.mesh.positions) grow(p);
+                break;
+        }
+    }
+    if (!(lo.x <= hi.x)) return Vec3(0.0);
+    return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+struct Accel::Impl {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+
+    ~Impl() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+
+    RTCRayHit makeRay(const Vec3& o, const Vec3& d, double tMax) const {
+        RTCRayHit rh;
+        rh.ray.org_x = static_cast<float>(o.x);
+        rh.ray.org_y = static_cast<float>(o.y);
+        rh.ray.org_z = static_cast<float>(o.z);
+        rh.ray.tnear = 0.0f;
+        rh.ray.dir_x = static_cast<float>(d.x);
+        rh.ray.dir_y = static_cast<float>(d.y);
+        rh.ray.dir_z = static_cast<float>(d.z);
+        rh.ray.time = 0.0f;
+        rh.ray.tfar = tMax < std::numeric_limits<float>::max() ? static_cast<float>(tMax)
+                                                               : std::numeric_limits<float>::infinity();
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        return rh;
+    }
+};
+
+Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+    const auto start = std::chrono::steady_clock::now();
+    frameOrigin_ = sceneCentre(scene);
+    impl_->device = rtcNewDevice(nullptr);
+    SNELL_CHECK_MSG(impl_->device, "rtcNewDevice failed");
+    rtcSetDeviceErrorFunction(impl_->device, reportEmbreeError, nullptr);
+    impl_->scene = rtcNewScene(impl_->device);
+    // Robust traversal: rays through shared edges and vertices never slip between triangles.
+    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+
+    auto addTriangles = [&](const Mesh& mesh, unsigned id) {
+        RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+            const Vec3 p = mesh.positions[i] - frameOrigin_;
+            vertices[3 * i + 0] = static_cast<float>(p.x);
+            vertices[3 * i + 1] = static_cast<float>(p.y);
+            vertices[3 * i + 2] = static_cast<float>(p.z);
+        }
+        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+        std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(unsigned));
+        rtcCommitGeometry(geom);
+        rtcAttachGeometryByID(impl_->scene, geom, id);
+        rtcReleaseGeometry(geom);  // the scene holds its own reference
+        stats_.triangles += mesh.triangles.size();
+        stats_.geometryBytes += mesh.positions.size() * 3 * sizeof(float) + mesh.triangles.size() * 3 * sizeof(unsigned);
+    };
+
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const Object& o = scene.objects[i];
+        const auto id = static_cast<unsigned>(i);
+        switch (o.shape) {
+            case ShapeType::Sphere: {
+                RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+                auto* point = static_cast<float*>(rtcSetNewGeometryBuffer(
+                    geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+                const Vec3 c = o.sphere.center - frameOrigin_;
+                point[0] = static_cast<float>(c.x);
+                point[1] = static_cast<float>(c.y);
+                point[2] = static_cast<float>(c.z);
+                point[3] = static_cast<float>(o.sphere.radius);
+                rtcCommitGeometry(geom);
+                rtcAttachGeometryByID(impl_->scene, geom, id);
+                rtcReleaseGeometry(geom);
+                ++stats_.spheres;
+                stats_.geometryBytes += 4 * sizeof(float);
+                break;
+            }
+            case ShapeType::Box: addTriangles(tessellateBox(o.box), id); break;
+            case ShapeType::Quad: addTriangles(tessellateQuad(o.quad), id); break;
+            case ShapeType::Mesh: addTriangles(o.mesh, id); break;
+        }
+    }
+    rtcCommitScene(impl_->scene);
+    stats_.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Accel::~Accel() = default;
+
+std::optional<RayHit> Accel::intersect(const Vec3& origin, const Vec3& direction, double tMax) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh = impl_->makeRay(origin - frameOrigin_, direction, tMax);
+    rtcIntersect1(impl_->scene, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return RayHit{rh.ray.tfar, static_cast<int>(rh.hit.geomID), static_cast<int>(rh.hit.primID),
+                  Vec2(rh.hit.u, rh.hit.v)};
+}
+
+bool Accel::occluded(const Vec3& origin, const Vec3& direction, double tMax) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh = impl_->makeRay(origin - frameOrigin_, direction, tMax);
+    rtcOccluded1(impl_->scene, &context, &rh.ray);
+    return rh.ray.tfar < 0.0f;  // Embree marks an occluded ray by setting tfar to -inf
+}
+
+Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& direction,
+                        double featureSize) const {
+    // The hit point is exact in double. What remains is its rounding to float in the
+    // BVH frame (half an ulp of its largest coordinate), the rounding of the surface's
+    // own vertices, and Embree's float error in the next hit test, which grows with
+    // the size of the primitive. kUlps float epsilons of (|p| + feature size) cover
+    // all three with a margin; it shrinks with the geometry, so tiny objects keep it.
+    constexpr double kUlps = 8.0;
+    const Vec3 local = p - frameOrigin_;
+    const double magnitude = std::max({std::abs(local.x), std::abs(local.y), std::abs(local.z)});
+    const double offset = kUlps * std::numeric_limits<float>::epsilon() * (magnitude + featureSize);
+    const Vec3 side = glm::dot(geometricNormal, direction) >= 0.0 ? geometricNormal : -geometricNormal;
+    const Vec3 moved = local + offset * side;
+    // Round to float here, so the double origin and the float origin Embree sees agree.
+    const Vec3 asFloat(static_cast<float>(moved.x), static_cast<float>(moved.y), static_cast<float>(moved.z));
+    return asFloat + frameOrigin_;
+}
+
+std::size_t Accel::traceRaw(const std::vector<RecordedRay>& rays) const {
+    std::size_t hits = 0;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (const RecordedRay& r : rays) {
+        RTCRayHit rh = impl_->makeRay(r.origin - frameOrigin_, r.direction, r.tMax);
+        if (r.shadow) {
+            rtcOccluded1(impl_->scene, &context, &rh.ray);
+            hits += rh.ray.tfar < 0.0f;
+        } else {
+            rtcIntersect1(impl_->scene, &context, &rh);
+            hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        }
+    }
+    return hits;
+}
+
+}  // namespace snell

@@ -1,0 +1,27 @@
+#pragma once
+// A progress bar on stderr that appears only when a task runs longer than a second.
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <string>
+
+namespace snell::cli {
+
+class ProgressBar {
+public:
+    explicit ProgressBar(std::string label);
+    ~ProgressBar();
+    // Thread-safe; cheap when nothing needs redrawing.
+    void update(double fraction);
+    void finish();
+
+private:
+    std::string label_;
+    std::chrono::steady_clock::time_point start_;
+    std::mutex mutex_;
+    bool shown_ = false;
+    bool finished_ = false;
+    int lastPercent_ = -1;
+};
+
+}  // namespace snell::cli

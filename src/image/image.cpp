@@ -1,0 +1,115 @@
+#include "snell/image/image.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "snell/core/error.h"
+
+namespace snell {
+
+namespace {
+
+enum class FileKind { Png, Exr };
+
+FileKind kindOf(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".png") return FileKind::Png;
+    if (ext == ".exr") return FileKind::Exr;
+    throw UserError(SourceLocation{path, "", 0, 0},
+                    "unknown image format \"" + ext + "\" (use .png for viewing or .exr for linear data)");
+}
+
+std::filesystem::path folderOf(const std::string& path) {
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+}  // namespace
+
+double srgbEncode(double linear) {
+    if (linear <= 0.0031308) return 12.92 * linear;
+    return 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+}
+
+double srgbDecode(double encoded) {
+    if (encoded <= 0.04045) return encoded / 12.92;
+    return std::pow((encoded + 0.055) / 1.055, 2.4);
+}
+
+void checkWritableImagePath(const std::string& path) {
+    kindOf(path);
+    const std::filesystem::path folder = folderOf(path);
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec))
+        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" + folder.string() + "\" does not exist");
+    if (access(folder.c_str(), W_OK) != 0)
+        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" + folder.string() + "\" is not writable");
+}
+
+void writeImage(const std::string& path, const Image& image, const ImageMetadata& metadata) {
+    const FileKind kind = kindOf(path);
+    checkWritableImagePath(path);
+    const std::filesystem::path target(path);
+    // Same folder, so the rename is atomic; the extension stays so OIIO picks the format.
+    const std::string temporary =
+        (folderOf(path) / ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) + target.extension().string())).string();
+
+    OIIO::ImageSpec spec(image.width, image.height, 3, kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
+    for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
+    std::vector<unsigned char> encoded;
+    const void* data = image.pixels.data();
+    if (kind == FileKind::Png) {
+        spec.attribute("oiio:ColorSpace", "sRGB");
+        encoded.resize(image.pixels.size());
+        for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+            const double v = std::isfinite(image.pixels[i]) ? srgbEncode(std::max(0.0f, image.pixels[i])) : 0.0;
+            encoded[i] = static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+        }
+        data = encoded.data();
+    } else {
+        spec.attribute("compression", "zip");
+    }
+    auto fail = [&](const std::string& why) {
+        std::remove(temporary.c_str());
+        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: " + why);
+    };
+    auto out = OIIO::ImageOutput::create(temporary);
+    if (!out) fail(OIIO::geterror());
+    if (!out->open(temporary, spec)) fail(out->geterror());
+    if (!out->write_image(kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8, data)) fail(out->geterror());
+    if (!out->close()) fail(out->geterror());
+    std::error_code ec;
+    std::filesystem::rename(temporary, target, ec);
+    if (ec) fail(ec.message());
+}
+
+Image readImage(const std::string& path, ImageMetadata* metadata) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw UserError(SourceLocation{path, "", 0, 0}, "cannot read the image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    Image image(spec.width, spec.height);
+    std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
+        throw UserError(SourceLocation{path, "", 0, 0}, "cannot read the image: " + in->geterror());
+    const bool encodedSrgb = spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
+    for (std::size_t p = 0; p < static_cast<std::size_t>(spec.width) * spec.height; ++p) {
+        for (int c = 0; c < 3; ++c) {
+            const float v = all[p * spec.nchannels + std::min(c, spec.nchannels - 1)];
+            image.pixels[3 * p + c] = encodedSrgb ? static_cast<float>(srgbDecode(v)) : v;
+        }
+    }
+    if (metadata) {
+        for (const auto& attribute : spec.extra_attribs)
+            if (attribute.type() == OIIO::TypeDesc::STRING)
+                metadata->attributes.emplace_back(attribute.name().string(), attribute.get_string());
+    }
+    in->close();
+    return image;
+}
+
+}  // namespace snell

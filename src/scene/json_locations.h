@@ -1,0 +1,24 @@
+#pragma once
+// Line:column of every value in a JSON text, keyed by its JSON path ("a.b[2].c").
+// nlohmann::json does not keep positions, so after it has parsed (and so validated)
+// the text, this small scanner walks the same text once more to recover them.
+#include <string>
+#include <string_view>
+#include <unordered_map>
+
+namespace snell {
+
+struct TextPosition {
+    int line = 0;
+    int column = 0;
+};
+
+using JsonLocations = std::unordered_map<std::string, TextPosition>;
+
+// Requires syntactically valid JSON (call after a successful parse).
+JsonLocations locateJsonValues(std::string_view text);
+
+// Position of byte `offset` in `text` (1-based line and column).
+TextPosition positionOfOffset(std::string_view text, std::size_t offset);
+
+}  // namespace snell

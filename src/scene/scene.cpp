@@ -1,0 +1,107 @@
+#include "snell/scene/scene.h"
+
+#include "snell/core/error.h"
+
+namespace snell {
+
+const char* toString(LightType t) {
+    switch (t) {
+        case LightType::Ambient: return "ambient";
+        case LightType::Point: return "point";
+        case LightType::Spot: return "spot";
+        case LightType::Distant: return "distant";
+    }
+    return "?";
+}
+
+const char* toString(ShapeType t) {
+    switch (t) {
+        case ShapeType::Sphere: return "sphere";
+        case ShapeType::Box: return "box";
+        case ShapeType::Quad: return "quad";
+        case ShapeType::Mesh: return "mesh";
+    }
+    return "?";
+}
+
+const char* toString(ReflectionModel m) {
+    return m == ReflectionModel::Lecture ? "lecture" : "physical";
+}
+
+const char* toString(Attenuation a) {
+    switch (a) {
+        case Attenuation::InverseSquare: return "inverse_square";
+        case Attenuation::Lecture: return "lecture";
+        case Attenuation::None: return "none";
+    }
+    return "?";
+}
+
+Mesh tessellateSphere(const Sphere& sphere, int rings, int segments) {
+    SNELL_CHECK(rings >= 2 && segments >= 3);
+    Mesh mesh;
+    // Vertices ring by ring from the north pole (+y) to the south pole; each ring
+    // repeats its first vertex at u = 1 so texture coordinates do not wrap.
+    for (int i = 0; i <= rings; ++i) {
+        const double theta = kPi * i / rings;
+        for (int j = 0; j <= segments; ++j) {
+            const double phi = 2.0 * kPi * j / segments;
+            const Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+            mesh.positions.push_back(sphere.center + sphere.radius * n);
+            mesh.normals.push_back(n);
+            mesh.uvs.push_back({static_cast<double>(j) / segments, 1.0 - static_cast<double>(i) / rings});
+        }
+    }
+    const unsigned stride = static_cast<unsigned>(segments + 1);
+    for (unsigned i = 0; i < static_cast<unsigned>(rings); ++i) {
+        for (unsigned j = 0; j < static_cast<unsigned>(segments); ++j) {
+            const unsigned a = i * stride + j, b = a + stride, c = b + 1, d = a + 1;
+            // Counter-clockwise seen from outside.
+            if (i != 0) mesh.triangles.push_back({a, b, d});
+            if (i + 1 != static_cast<unsigned>(rings)) mesh.triangles.push_back({d, b, c});
+        }
+    }
+    return mesh;
+}
+
+Mesh tessellateBox(const Box& box) {
+    Mesh mesh;
+    for (int axis = 0; axis < 3; ++axis) {
+        for (int side = 0; side < 2; ++side) {
+            const double sign = side == 0 ? -1.0 : 1.0;
+            const Vec3 n = sign * box.axes[axis];
+            const Vec3 u = box.axes[(axis + 1) % 3] * box.halfExtents[(axis + 1) % 3];
+            const Vec3 v = box.axes[(axis + 2) % 3] * box.halfExtents[(axis + 2) % 3];
+            const Vec3 c = box.center + n * box.halfExtents[axis];
+            const unsigned base = static_cast<unsigned>(mesh.positions.size());
+            // u x v = n for sign = +1; swap winding for the negative face.
+            const Vec3 corners[4] = {c - u - v, c + u - v, c + u + v, c - u + v};
+            for (const Vec3& p : corners) {
+                mesh.positions.push_back(p);
+                mesh.normals.push_back(n);
+            }
+            mesh.uvs.insert(mesh.uvs.end(), {{0, 0}, {1, 0}, {1, 1}, {0, 1}});
+            if (sign > 0) {
+                mesh.triangles.push_back({base, base + 1, base + 2});
+                mesh.triangles.push_back({base, base + 2, base + 3});
+            } else {
+                mesh.triangles.push_back({base, base + 2, base + 1});
+                mesh.triangles.push_back({base, base + 3, base + 2});
+            }
+        }
+    }
+    return mesh;
+}
+
+Mesh tessellateQuad(const Quad& quad) {
+    Mesh mesh;
+    const Vec3 n = glm::normalize(glm::cross(quad.edgeU, quad.edgeV));
+    mesh.positions = {quad.corner, quad.corner + quad.edgeU, quad.corner + quad.edgeU + quad.edgeV,
+                      quad.corner + quad.edgeV};
+    mesh.normals = {n, n, n, n};
+    mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    return mesh;
+}
+
+}  // namespace snell

@@ -12,8 +12,11 @@ Frame Frame::fromNormal(const Vec3& n) {
             Vec3(b, sign + n.y * n.y * a, -n.y), n};
 }
 
-std::ostream& operator<<(std::ostream& os, const Vec3& v) {
+}  // namespace snell
+
+namespace glm {
+std::ostream& operator<<(std::ostream& os, const dvec3& v) {
     return os << '(' << v.x << ", " << v.y << ", " << v.z << ')';
 }
-
-}  // namespace snell
+std::ostream& operator<<(std::ostream& os, const dvec2& v) { return os << '(' << v.x << ", " << v.y << ')'; }
+}  // namespace glm

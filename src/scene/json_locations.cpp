@@ -21,7 +21,9 @@ public:
             if (peek() == '}') return advance();
             while (!atEnd()) {
                 skipSpace();
+                const TextPosition keyPosition{line_, column_};
                 const std::string key = string();
+                out_.emplace(keyLocationPath(path.empty() ? key : path + "." + key), keyPosition);
                 skipSpace();
                 advance();  // ':'
                 value(path.empty() ? key : path + "." + key);

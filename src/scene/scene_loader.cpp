@@ -35,9 +35,10 @@ struct ParseContext {
     std::string source;
     JsonLocations locations;
 
-    [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    // Fails at the value at `path`, or at its key when `atKey`.
+    [[noreturn]] void fail(const std::string& path, const std::string& message, bool atKey = false) const {
         SourceLocation where{source, path, 0, 0};
-        if (auto it = locations.find(path); it != locations.end()) {
+        if (auto it = locations.find(atKey ? keyLocationPath(path) : path); it != locations.end()) {
             where.line = it->second.line;
             where.column = it->second.column;
         }
@@ -132,7 +133,7 @@ public:
     void finish() const {
         for (const auto& [key, _] : value_.items()) {
             if (!known_.count(key))
-                context_.fail(pathOf(key), "unknown key \"" + key + "\" (known: " + joinKeys(known_) + ")");
+                context_.fail(pathOf(key), "unknown key \"" + key + "\" (known: " + joinKeys(known_) + ")", true);
         }
     }
 
@@ -198,9 +199,12 @@ void readCamera(ObjectReader r, Camera& camera) {
     r.finish();
 }
 
-Material readMaterial(ObjectReader r, const std::string& name) {
+// `shadowTransmissionDefault`: the scene's top-level "shadow_transmission" (false if absent),
+// which glass materials take unless they set their own.
+Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransmissionDefault) {
     Material m;
     m.name = name;
+    m.shadowTransmission = shadowTransmissionDefault;
     m.type = r.choice<MaterialType>("type", MaterialType::Opaque,
                                     {{"opaque", MaterialType::Opaque}, {"glass", MaterialType::Dielectric}});
     const bool glass = m.type == MaterialType::Dielectric;
@@ -427,13 +431,16 @@ Scene readScene(const json& root, const ParseContext& context) {
     scene.limits.minContribution =
         r.number("min_contribution", scene.limits.minContribution, 0.0, 1.0, "a throughput cutoff");
 
+    // Read before the materials: it is the default of every glass material's own key.
+    const bool shadowTransmission = r.boolean("shadow_transmission", false);
+
     std::map<std::string, int> materialIndex;
     if (r.has("materials")) {
         const json& materials = r.raw("materials");
         if (!materials.is_object()) r.failAt("materials", "expected an object of named materials");
         for (const auto& [name, value] : materials.items()) {
             materialIndex[name] = static_cast<int>(scene.materials.size());
-            scene.materials.push_back(readMaterial(ObjectReader(context, value, "materials." + name), name));
+            scene.materials.push_back(readMaterial(ObjectReader(context, value, "materials." + name), name, shadowTransmission));
         }
     }
     if (!materialIndex.count("default")) {

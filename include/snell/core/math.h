@@ -47,6 +47,11 @@ struct Frame {
     Vec3 toWorld(const Vec3& v) const { return s * v.x + t * v.y + n * v.z; }
 };
 
-std::ostream& operator<<(std::ostream& os, const Vec3& v);
-
 }  // namespace snell
+
+// Printing for logs and failing tests; declared in glm's namespace so that
+// argument-dependent lookup finds it from anywhere (gtest, std::format-free code).
+namespace glm {
+std::ostream& operator<<(std::ostream& os, const dvec3& v);
+std::ostream& operator<<(std::ostream& os, const dvec2& v);
+}  // namespace glm

@@ -1,0 +1,114 @@
+// The snell JSON scene format: defaults, conversions and the error messages users see
+// (docs/scene-format.md). Expected strings are the documented message formats.
+#include "snell/scene/scene_loader.h"
+
+#include <gtest/gtest.h>
+
+#include "snell/core/error.h"
+
+namespace snell {
+namespace {
+
+std::string errorOf(const std::string& text) {
+    try {
+        parseScene(text, "scene.json");
+    } catch (const UserError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(SceneLoader, EmptySceneTakesDefaults) {
+    const Scene scene = parseScene("{}", "scene.json");
+    EXPECT_EQ(scene.camera.width, 640);
+    EXPECT_EQ(scene.camera.height, 480);
+    EXPECT_NEAR(scene.camera.verticalFov, radians(40.0), 1e-15);
+    EXPECT_EQ(scene.model, ReflectionModel::Lecture);
+    ASSERT_EQ(scene.materials.size(), 1u);
+    EXPECT_EQ(scene.materials[0].name, "default");
+    EXPECT_TRUE(scene.objects.empty());
+}
+
+TEST(SceneLoader, AnglesAreDegreesInFilesAndRadiansInCode) {
+    const Scene scene = parseScene(
+        R"({"camera": {"fov": 90}, "lights": [{"type": "spot", "cutoff": 45, "inner_cone": 30, "falloff": "gltf"}]})",
+        "scene.json");
+    EXPECT_NEAR(scene.camera.verticalFov, kPi / 2, 1e-15);
+    EXPECT_NEAR(scene.lights[0].cutoff, kPi / 4, 1e-15);
+    EXPECT_NEAR(scene.lights[0].innerCone, kPi / 6, 1e-15);
+}
+
+TEST(SceneLoader, TransformsApplyScaleThenRotationThenTranslation) {
+    const Scene scene = parseScene(R"({"objects": [
+        {"type": "sphere", "radius": 0.5, "transform": {"translate": [1, 2, 3], "scale": 2}},
+        {"type": "box", "size": [2, 4, 6], "transform": {"rotate": [0, 90, 0], "scale": [1, 0.5, 1]}}]})",
+                                   "scene.json");
+    EXPECT_EQ(scene.objects[0].sphere.radius, 1.0);
+    EXPECT_EQ(scene.objects[0].sphere.center, Vec3(1, 2, 3));
+    const Box& box = scene.objects[1].box;
+    EXPECT_EQ(box.halfExtents, Vec3(1, 1, 3));
+    EXPECT_NEAR(box.axes[0].z, -1.0, 1e-15);  // +90 deg about y takes x to -z
+}
+
+TEST(SceneLoader, SyntaxErrorsGiveLineAndColumn) {
+    EXPECT_EQ(errorOf("{\n  \"camera\": {\"fov\": 40,}\n}"),
+              "scene.json:2:24: invalid JSON: syntax error while parsing object key - unexpected '}'; expected string literal");
+}
+
+TEST(SceneLoader, OutOfRangeValuesNameThePathAndPosition) {
+    EXPECT_EQ(errorOf("{\"lights\": [{\"type\": \"point\"}, {\"type\": \"ambient\"},\n {\"type\": \"spot\", \"cutoff\": -5}]}"),
+              "scene.json:2:29: lights[2].cutoff: expected a number of degrees in (0, 90], got -5");
+}
+
+TEST(SceneLoader, UnknownKeysAreErrorsListingTheKnownOnes) {
+    const std::string message = errorOf(R"({"camera": {"fvo": 40}})");
+    EXPECT_NE(message.find("scene.json:1:13: camera.fvo: unknown key \"fvo\" (known: "), std::string::npos) << message;
+    EXPECT_NE(message.find("fov"), std::string::npos);
+}
+
+TEST(SceneLoader, WrongTypesAreErrors) {
+    EXPECT_EQ(errorOf(R"({"camera": {"width": "wide"}})"),
+              "scene.json:1:22: camera.width: expected an image width in pixels, got \"wide\"");
+    EXPECT_EQ(errorOf(R"({"objects": [{"type": "sphere", "center": [0, "a", 0]}]})"),
+              "scene.json:1:47: objects[0].center[1]: expected a finite number, got \"a\"");
+}
+
+TEST(SceneLoader, UnknownMaterialNamesTheKnownOnes) {
+    EXPECT_EQ(errorOf(R"({"materials": {"glass": {"type": "glass"}, "floor": {}},
+                         "objects": [{"type": "sphere", "material": "glas"}]})"),
+              "scene.json:2:69: objects[0].material: unknown material \"glas\" (known: default, floor, glass)");
+}
+
+TEST(SceneLoader, MissingFileIsAUserError) {
+    try {
+        loadScene("/nonexistent/scene.json");
+        FAIL();
+    } catch (const UserError& e) {
+        EXPECT_STREQ(e.what(), "/nonexistent/scene.json: cannot open the scene file");
+    }
+}
+
+TEST(SceneLoader, InlineMeshesAndGeneratedSpheres) {
+    const Scene scene = parseScene(R"({"objects": [
+        {"type": "mesh", "positions": [[0,0,0],[1,0,0],[0,1,0],[1,1,0]], "indices": [0,1,2, 2,1,3]},
+        {"type": "mesh", "generate": {"shape": "sphere", "rings": 10, "segments": 20}}]})",
+                                   "scene.json");
+    EXPECT_EQ(scene.objects[0].mesh.triangles.size(), 2u);
+    // A UV sphere: 2 triangles per quad except one per quad in the polar rings.
+    EXPECT_EQ(scene.objects[1].mesh.triangles.size(), 2u * 10 * 20 - 2 * 20);
+    EXPECT_EQ(errorOf(R"({"objects": [{"type": "mesh", "positions": [[0,0,0],[1,0,0],[0,1,0]], "indices": [0,1,7]}]})"),
+              "scene.json:1:87: objects[0].indices[2]: expected a vertex index in [0, 2], got 7");
+}
+
+TEST(SceneLoader, DefaultSceneHasTheFourLightTypesAndAMirror) {
+    const Scene scene = defaultScene();
+    int types[4] = {0, 0, 0, 0};
+    for (const Light& l : scene.lights) ++types[static_cast<int>(l.type)];
+    for (int t = 0; t < 4; ++t) EXPECT_GE(types[t], 1) << t;
+    bool mirror = false;
+    for (const Material& m : scene.materials) mirror |= maxComponent(m.kr) > 0.5;
+    EXPECT_TRUE(mirror);
+}
+
+}  // namespace
+}  // namespace snell

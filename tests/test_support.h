@@ -1,0 +1,64 @@
+#pragma once
+// Shared helpers for tests: render a scene given as JSON text, run the snell binary.
+// Header-only so the one test binary needs no extra sources.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "snell/accel/accel.h"
+#include "snell/camera/camera.h"
+#include "snell/image/image.h"
+#include "snell/integrators/render.h"
+#include "snell/scene/plan.h"
+#include "snell/scene/scene_loader.h"
+
+namespace snell::test {
+
+// Plans, builds the BVH and renders with the Whitted tracer.
+inline Image renderWhittedScene(const Scene& scene, int threads = 0, std::uint64_t seed = 0) {
+    const Plan plan = makePlan(scene);
+    const Accel accel(scene);
+    RenderOptions options;
+    options.threads = threads;
+    options.seed = seed;
+    return renderWhitted(scene, accel, plan, options).image;
+}
+
+inline Image renderWhittedText(const std::string& json) { return renderWhittedScene(parseScene(json, "test.json")); }
+
+// The world point seen through the centre of pixel (x, y), on the plane y = planeY.
+inline Vec3 pointOnPlaneY(const Scene& scene, int x, int y, double planeY) {
+    const PinholeCamera camera(scene.camera);
+    const Vec3 d = camera.rayDirection(x + 0.5, y + 0.5);
+    const double t = (planeY - camera.position.y) / d.y;
+    return camera.position + t * d;
+}
+
+struct CommandResult {
+    int exitCode = 0;
+    std::string output;  // stdout and stderr together
+};
+
+// Runs the snell binary with `arguments` (already shell-quoted).
+inline CommandResult runSnell(const std::string& arguments) {
+    const std::string command = std::string(SNELL_BINARY) + " " + arguments + " 2>&1";
+    CommandResult result;
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe) return {-1, "popen failed"};
+    std::array<char, 4096> buffer;
+    while (std::fgets(buffer.data(), buffer.size(), pipe)) result.output += buffer.data();
+    const int status = pclose(pipe);
+    result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+// A fresh empty folder under the system temporary folder.
+inline std::string makeTempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "snell-test-XXXXXX").string();
+    return mkdtemp(pattern.data());
+}
+
+}  // namespace snell::test

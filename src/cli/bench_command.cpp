@@ -2,6 +2,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -58,12 +60,13 @@ int runBench(const BenchArgs& args) {
         pipeline = renderWhitted(scene, accel, plan, options);
         pipelineSeconds = std::min(pipelineSeconds, pipeline.seconds);
     }
-    // Once more, timed by ray kind and recording the rays for the raw replay.
+    // Once timed by ray kind, and once recording the rays for the raw replay (apart,
+    // so the recording's memory traffic does not count against the pipeline).
     options.timeRayKinds = true;
-    options.recordRays = true;
     const RenderResult timed = renderWhitted(scene, accel, plan, options);
-
-    std::vector<RecordedRay> all = timed.rays;
+    options.timeRayKinds = false;
+    options.recordRays = true;
+    const std::vector<RecordedRay> all = renderWhitted(scene, accel, plan, options).rays;
     std::vector<std::vector<RecordedRay>> byKind(kRayKinds);
     for (const RecordedRay& r : all) byKind[static_cast<std::size_t>(r.tag)].push_back(r);
     auto bestRaw = [&](const std::vector<RecordedRay>& rays) {
@@ -76,14 +79,14 @@ int runBench(const BenchArgs& args) {
     std::uint64_t totalTicks = 0;
     for (auto t : timed.ticksByKind) totalTicks += t;
     const std::uint64_t total = pipeline.counts.total();
-    // Per kind, the pipeline rate charges each kind its own measured share of the run
+    // Per kind, the pipeline rate charges each kind its measured share of the best run
     // (query plus shading, nested rays excluded); raw replays that kind's rays alone.
     std::printf("%-12s %12s %16s %16s\n", "ray kind", "rays", "pipeline Mrays/s", "raw Mrays/s");
     for (int k = 0; k < kRayKinds; ++k) {
         const std::uint64_t n = timed.counts.byKind[static_cast<std::size_t>(k)];
         if (n == 0) continue;
         const double share = totalTicks ? static_cast<double>(timed.ticksByKind[static_cast<std::size_t>(k)]) / totalTicks : 0.0;
-        const double pipelineRate = n / (timed.seconds * share) * 1e-6;
+        const double pipelineRate = n / (pipelineSeconds * share) * 1e-6;
         const double rawRate = n / bestRaw(byKind[static_cast<std::size_t>(k)]) * 1e-6;
         std::printf("%-12s %12llu %16.2f %16.2f\n", kRayKindNames[k], static_cast<unsigned long long>(n), pipelineRate,
                     rawRate);
@@ -91,6 +94,12 @@ int runBench(const BenchArgs& args) {
     std::printf("%-12s %12llu %16.2f %16.2f\n", "all", static_cast<unsigned long long>(total),
                 total / pipelineSeconds * 1e-6, all.size() / rawSeconds * 1e-6);
     std::printf("pipeline %.3f s, raw Embree %.3f s\n", pipelineSeconds, rawSeconds);
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double peakBytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
+    const std::size_t primitives = accel.stats().triangles + accel.stats().spheres;
+    std::printf("peak memory %.1f MB (%.0f bytes per primitive, recorded rays included); Embree geometry buffers %.1f MB\n",
+                peakBytes * 1e-6, primitives ? peakBytes / primitives : 0.0, accel.stats().geometryBytes * 1e-6);
     std::printf("pipeline/raw ratio: %.3f\n", rawSeconds / pipelineSeconds);
     return 0;
 }

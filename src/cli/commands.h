@@ -6,6 +6,8 @@
 
 #include <functional>
 
+#include "snell/raster/rasterizer.h"
+
 namespace snell::cli {
 
 // A subcommand's body, run after parsing.
@@ -14,5 +16,11 @@ using Command = std::function<int()>;
 Command addRenderCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addCompareShadingCommand(CLI::App& app);
+Command addRasterBenchCommand(CLI::App& app);
+
+// The rasterizer's options (--shading, --interp, --sphere-resolution, --normals,
+// --crease-angle, --no-shadows, --shadow-map-size, --near, --no-cull) on a subcommand.
+void addRasterOptions(CLI::App* sub, RasterOptions& options);
 
 }  // namespace snell::cli

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
     add(snell::cli::addRenderCommand);
     add(snell::cli::addInfoCommand);
     add(snell::cli::addBenchCommand);
+    add(snell::cli::addCompareShadingCommand);
+    add(snell::cli::addRasterBenchCommand);
     try {
         app.parse(argc, argv);
         for (auto& [sub, command] : commands)

@@ -1,4 +1,6 @@
 // snell render [SCENE] [-o OUT] [--width W] [--height H] [--spp N] [--threads N] [--seed S]
+//              [--mode whitted|raster] [--shading flat|gouraud|phong] [--interp screen|perspective]
+//              ...
 #include <cstdio>
 #include <memory>
 
@@ -6,6 +8,7 @@
 #include "progress.h"
 #include "scene_input.h"
 #include "snell/integrators/render.h"
+#include "snell/raster/rasterizer.h"
 
 namespace snell::cli {
 
@@ -16,7 +19,29 @@ struct RenderArgs {
     std::string output = "snell.png";
     int width = 0, height = 0, spp = 0, threads = 0;
     std::uint64_t seed = 0;
+    std::string mode = "whitted";
+    RasterOptions raster;
 };
+
+int runRasterRender(const RenderArgs& args, Scene& scene) {
+    RasterOptions options = args.raster;
+    options.threads = args.threads;
+    for (const std::string& note : rasterLimitations(scene))
+        std::fprintf(stderr, "snell: raster: %s\n", note.c_str());
+    const RasterResult result = renderRaster(scene, options);
+    writeImage(args.output, result.image);
+    const RasterStats& s = result.stats;
+    std::fprintf(stderr,
+                 "wrote %s (%dx%d, raster, %s shading, %s interpolation): %.3f s (tessellation "
+                 "%.3f s, %d shadow views %.3f s, draw %.3f s), %lld triangles (%lld culled, "
+                 "%lld clipped, %lld outside), %lld fragments\n",
+                 args.output.c_str(), scene.camera.width, scene.camera.height,
+                 toString(options.shading), toString(options.interpolation),
+                 s.tessellateSeconds + s.frameSeconds(), s.tessellateSeconds, s.shadowViews,
+                 s.shadowSeconds, s.drawSeconds, s.triangles, s.culled, s.clipped, s.outside,
+                 s.fragments);
+    return 0;
+}
 
 int runRender(const RenderArgs& args) {
     Scene scene = loadSceneOrDefault(args.scene);
@@ -24,6 +49,7 @@ int runRender(const RenderArgs& args) {
     if (args.height > 0) scene.camera.height = args.height;
     if (args.spp > 0) scene.camera.samplesPerPixel = args.spp;
     checkWritableImagePath(args.output);  // fail before rendering, not after
+    if (args.mode == "raster") return runRasterRender(args, scene);  // no plan stages, no BVH
 
     const Plan plan = makePlan(scene);
     const Accel accel(scene);
@@ -62,6 +88,11 @@ Command addRenderCommand(CLI::App& app) {
     sub->add_option("--spp", args->spp, "Samples per pixel (overrides the scene)")->check(CLI::Range(1, 1 << 16));
     sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
     sub->add_option("--seed", args->seed, "Seed of the pixel jitter")->capture_default_str();
+    sub->add_option("--mode", args->mode,
+                    "Renderer: whitted (ray tracer) or raster (scanline + z-buffer)")
+        ->check(CLI::IsMember({"whitted", "raster"}))
+        ->capture_default_str();
+    addRasterOptions(sub, args->raster);
     return [args] { return runRender(*args); };
 }
 

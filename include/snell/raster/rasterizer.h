@@ -1,0 +1,84 @@
+#pragma once
+// The rasterizer: the lecture's flat, Gouraud and Phong shading by scanline and
+// z-buffer, on the same Scene, camera, lights and reflection model as the ray tracer,
+// so the two images align pixel for pixel (pixel (i, j) samples film point
+// (i + 0.5, j + 0.5), as PinholeCamera::rayDirection).
+//
+// Stages (one per file): tessellation (raster_mesh.h) -> vertex stage (model-view-
+// projection; Gouraud lights the vertices here) -> clipping in homogeneous coordinates
+// (clip.h) -> perspective divide and viewport -> back-face culling of closed objects ->
+// scanline fill with the top-left rule -> z-buffer -> fragment shading, with shadow
+// maps (shadow_map.h) masking each light. Shading calls illuminate() and
+// reflectDirect(): the code the ray tracer calls.
+//
+// Parallel over bands of rows with TBB; each band draws every triangle in scene order
+// into its own rows, so the image does not depend on the thread count.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "snell/image/image.h"
+#include "snell/raster/raster_mesh.h"
+#include "snell/raster/shadow_map.h"
+
+namespace snell {
+
+enum class Shading {
+    Flat,     // one intensity per face, from its face normal at the face centroid
+    Gouraud,  // intensities at the vertices, interpolated along edges and scanlines
+    Phong,    // normals interpolated the same way, the model evaluated at every pixel
+};
+
+enum class Interpolation {
+    Screen,       // linear in screen space, the lecture's formulas as written
+    Perspective,  // perspective-correct: attribute/w and 1/w interpolated, then divided
+};
+
+struct RasterOptions {
+    Shading shading = Shading::Phong;
+    Interpolation interpolation = Interpolation::Perspective;
+    TessellationOptions tessellation;
+    bool shadows = true;  // shadow maps for every point, spot and distant light
+    ShadowMapOptions shadowMaps;
+    bool backFaceCulling = true;  // of closed objects whose inside the camera is not in
+    double zNear = 0.0;           // camera near plane, metres; 0: from the scene bounds
+    double zFar = 0.0;            // camera far plane, metres; 0: from the scene bounds
+    int threads = 0;              // 0: all hardware threads
+    bool recordCoverage = false;  // fill RasterResult::fragmentCount, objectIds, triangleIds
+};
+
+struct RasterStats {
+    long long triangles = 0;  // submitted to the camera view
+    long long culled = 0;     // back faces removed
+    long long outside = 0;    // rejected by the frustum test
+    long long clipped = 0;    // crossed a frustum plane and were clipped
+    long long fragments = 0;  // covered pixels generated, before the depth test
+    int shadowViews = 0;      // depth images rendered from lights
+    double tessellateSeconds = 0, shadowSeconds = 0, drawSeconds = 0;
+    double frameSeconds() const { return shadowSeconds + drawSeconds; }
+};
+
+struct RasterResult {
+    Image image;
+    RasterStats stats;
+    // With RasterOptions::recordCoverage, per pixel (row-major): fragments generated
+    // there, and the object and triangle that won the depth test (-1: background).
+    std::vector<std::uint32_t> fragmentCount;
+    std::vector<int> objectIds, triangleIds;
+};
+
+// Tessellates the scene and renders it.
+RasterResult renderRaster(const Scene& scene, const RasterOptions& options);
+// Renders already tessellated meshes (tessellateScene(scene, options.tessellation)).
+RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& meshes,
+                          const RasterOptions& options);
+
+// What the rasterizer draws differently from the ray tracer in this scene (mirror
+// recursion, refraction, ...), one sentence each; empty when nothing differs.
+std::vector<std::string> rasterLimitations(const Scene& scene);
+
+const char* toString(Shading);
+const char* toString(Interpolation);
+
+}  // namespace snell

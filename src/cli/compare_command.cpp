@@ -1,0 +1,300 @@
+// snell compare-shading SCENE -o OUT.png: flat, Gouraud, Phong and the ray tracer side
+// by side, plus |Phong - ray traced|.
+// snell raster-bench [SCENE]: milliseconds per raster frame and triangles per second,
+// against the ray tracer on the same scene.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "commands.h"
+#include "scene_input.h"
+#include "snell/core/error.h"
+#include "snell/integrators/render.h"
+#include "snell/raster/figure.h"
+
+namespace snell::cli {
+
+namespace {
+
+struct RasterCliArgs {
+    std::string shading = "phong", interp = "perspective", normals = "mesh";
+    int sphereResolution = 0;
+    double creaseAngle = 60.0;
+    bool noShadows = false, noCull = false;
+};
+
+}  // namespace
+
+void addRasterOptions(CLI::App* sub, RasterOptions& options) {
+    // CLI11 writes into these when parsing; the callback copies them into `options`.
+    auto cli = std::make_shared<RasterCliArgs>();
+    sub->add_option("--shading", cli->shading, "Raster shading: flat, gouraud or phong")
+        ->check(CLI::IsMember({"flat", "gouraud", "phong"}))
+        ->capture_default_str();
+    sub->add_option("--interp", cli->interp,
+                    "Raster interpolation: screen (the lecture's linear) or perspective")
+        ->check(CLI::IsMember({"screen", "perspective"}))
+        ->capture_default_str();
+    sub->add_option("--sphere-resolution", cli->sphereResolution,
+                    "Rings of a tessellated analytic sphere (segments = 2 x rings; default 32)")
+        ->check(CLI::Range(2, 1 << 14));
+    sub->add_option("--normals", cli->normals,
+                    "Vertex normals: mesh (the mesh's own, else averaged), average (N_v = sum N_i "
+                    "/ k), area, angle")
+        ->check(CLI::IsMember({"mesh", "average", "area", "angle"}))
+        ->capture_default_str();
+    sub->add_option("--crease-angle", cli->creaseAngle,
+                    "Faces meeting at more than this keep separate normals, degrees")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
+    sub->add_flag("--no-shadows", cli->noShadows, "Raster: no shadow maps");
+    sub->add_option("--shadow-map-size", options.shadowMaps.size,
+                    "Shadow map texels per side (cube faces: half)")
+        ->check(CLI::Range(16, 16384))
+        ->capture_default_str();
+    sub->add_option("--near", options.zNear,
+                    "Raster camera near plane in metres (default: from the scene bounds)")
+        ->check(CLI::PositiveNumber);
+    sub->add_flag("--no-cull", cli->noCull, "Raster: draw back faces of closed objects too");
+    sub->callback([cli, &options] {
+        options.shading = cli->shading == "flat"      ? Shading::Flat
+                          : cli->shading == "gouraud" ? Shading::Gouraud
+                                                      : Shading::Phong;
+        options.interpolation =
+            cli->interp == "screen" ? Interpolation::Screen : Interpolation::Perspective;
+        if (cli->sphereResolution > 0) {
+            options.tessellation.sphereRings = cli->sphereResolution;
+            options.tessellation.sphereSegments = 2 * cli->sphereResolution;
+        }
+        options.tessellation.normals = cli->normals == "average" ? VertexNormals::Average
+                                       : cli->normals == "area"  ? VertexNormals::AreaWeighted
+                                       : cli->normals == "angle" ? VertexNormals::AngleWeighted
+                                                                 : VertexNormals::FromMesh;
+        options.tessellation.creaseAngle = radians(cli->creaseAngle);
+        options.shadows = !cli->noShadows;
+        options.backFaceCulling = !cli->noCull;
+    });
+}
+
+namespace {
+
+struct CompareArgs {
+    std::string scene;
+    std::string output = "compare.png";
+    int width = 0, height = 0, threads = 0, profileRow = -1;
+    double diffGain = 10.0;
+    std::string profileCsv;
+    RasterOptions raster;
+};
+
+// The ray tracer's image of `scene` (BVH built here: only this mode needs it).
+RenderResult traceScene(const Scene& scene, int threads) {
+    const Plan plan = makePlan(scene);
+    const Accel accel(scene);
+    RenderOptions options;
+    options.threads = threads;
+    return renderWhitted(scene, accel, plan, options);
+}
+
+int runCompare(const CompareArgs& args) {
+    Scene scene = loadSceneOrDefault(args.scene);
+    if (args.width > 0) scene.camera.width = args.width;
+    if (args.height > 0) scene.camera.height = args.height;
+    checkWritableImagePath(args.output);
+    if (args.profileRow >= scene.camera.height)
+        throw UserError("--profile-row " + std::to_string(args.profileRow) +
+                        " is outside the image (height " + std::to_string(scene.camera.height) +
+                        ")");
+    for (const std::string& note : rasterLimitations(scene))
+        std::fprintf(stderr, "snell: raster: %s\n", note.c_str());
+
+    RasterOptions options = args.raster;
+    options.threads = args.threads;
+    const std::vector<RasterMesh> meshes = tessellateScene(scene, options.tessellation);
+    std::vector<Panel> panels;
+    for (Shading s : {Shading::Flat, Shading::Gouraud, Shading::Phong}) {
+        options.shading = s;
+        const RasterResult r = renderRaster(scene, meshes, options);
+        panels.push_back({std::string(toString(s)) + " (raster)", r.image});
+    }
+    const RenderResult traced = traceScene(scene, args.threads);
+    panels.push_back({"ray traced", traced.image});
+    const Image phong = panels[2].image;  // a copy: panels grows below
+    const Image difference = absoluteDifference(phong, traced.image, 1.0);
+    char label[64];
+    std::snprintf(label, sizeof label, "|phong - traced| x%g", args.diffGain);
+    panels.push_back({label, absoluteDifference(phong, traced.image, args.diffGain)});
+
+    writeImage(args.output, composePanels(panels));
+    const std::filesystem::path out(args.output);
+    const std::string diffPath =
+        (out.parent_path() / (out.stem().string() + "-phong-vs-traced.exr")).string();
+    writeImage(diffPath, difference);
+
+    // Phong vs ray traced, over pixels where both see a surface of similar brightness.
+    double sum = 0.0, worst = 0.0;
+    std::size_t count = 0, above = 0;
+    for (int y = 0; y < phong.height; ++y) {
+        for (int x = 0; x < phong.width; ++x) {
+            const double a = luminance(phong.at(x, y)), b = luminance(traced.image.at(x, y));
+            const double d = std::abs(a - b);
+            sum += d;
+            worst = std::max(worst, d);
+            above += d > 1e-3 * std::max(b, 1e-3);
+            ++count;
+        }
+    }
+    std::fprintf(
+        stderr,
+        "wrote %s (flat | gouraud | phong | ray traced | difference) and %s; phong vs traced "
+        "luminance: "
+        "mean |d| %.4g, max %.4g, %.2f%% of pixels differ by more than 1e-3 relative (silhouettes, "
+        "shadow-map edges, facets)\n",
+        args.output.c_str(), diffPath.c_str(), sum / std::max<std::size_t>(count, 1), worst,
+        100.0 * above / std::max<std::size_t>(count, 1));
+
+    if (args.profileRow >= 0 && !args.profileCsv.empty()) {
+        std::ofstream csv(args.profileCsv);
+        if (!csv)
+            throw UserError(SourceLocation{args.profileCsv, "", 0, 0}, "cannot write the profile");
+        csv << "x,flat,gouraud,phong,traced\n";
+        for (int x = 0; x < scene.camera.width; ++x) {
+            csv << x;
+            for (int p = 0; p < 4; ++p)
+                csv << ","
+                    << luminance(panels[static_cast<std::size_t>(p)].image.at(x, args.profileRow));
+            csv << "\n";
+        }
+        std::fprintf(stderr, "wrote the luminance profile of row %d to %s\n", args.profileRow,
+                     args.profileCsv.c_str());
+    }
+    return 0;
+}
+
+struct BenchArgs {
+    std::string scene;
+    int width = 1920, height = 1080, threads = 0, repeats = 3;
+    bool whitted = true;
+    RasterOptions raster;
+};
+
+int runRasterBench(const BenchArgs& args) {
+    Scene scene = loadSceneOrDefault(args.scene);
+    scene.camera.width = args.width;
+    scene.camera.height = args.height;
+    scene.camera.samplesPerPixel = 1;
+    RasterOptions options = args.raster;
+    options.threads = args.threads;
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<RasterMesh> meshes = tessellateScene(scene, options.tessellation);
+    const double tessellate =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::size_t triangles = 0;
+    for (const RasterMesh& m : meshes) triangles += m.triangles.size();
+    int lights = 0;
+    for (const Light& l : scene.lights) lights += l.type != LightType::Ambient;
+    std::printf(
+        "scene %s at %dx%d: %zu triangles, %d direct lights, %s shading, %s interpolation; "
+        "tessellation "
+        "%.3f s (once, not in the frame)\n",
+        scene.source.c_str(), args.width, args.height, triangles, lights, toString(options.shading),
+        toString(options.interpolation), tessellate);
+
+    auto bench = [&](bool shadows) {
+        RasterOptions o = options;
+        o.shadows = shadows;
+        RasterStats best;
+        double bestSeconds = 1e300;
+        for (int i = 0; i < args.repeats; ++i) {
+            const RasterResult r = renderRaster(scene, meshes, o);
+            if (r.stats.frameSeconds() < bestSeconds) {
+                bestSeconds = r.stats.frameSeconds();
+                best = r.stats;
+            }
+        }
+        std::printf(
+            "raster %-12s %8.1f ms/frame (shadow maps %.1f ms over %d views, draw %.1f ms), %.2f M "
+            "triangles/s; %lld culled, %lld clipped, %lld fragments\n",
+            shadows ? "with shadows" : "no shadows", 1e3 * bestSeconds, 1e3 * best.shadowSeconds,
+            best.shadowViews, 1e3 * best.drawSeconds, triangles / bestSeconds * 1e-6, best.culled,
+            best.clipped, best.fragments);
+        return bestSeconds;
+    };
+    const double withShadows = bench(true);
+    bench(false);
+    if (args.whitted) {
+        const Plan plan = makePlan(scene);
+        const Accel accel(scene);
+        RenderOptions ro;
+        ro.threads = args.threads;
+        double best = 1e300;
+        for (int i = 0; i < std::min(args.repeats, 2); ++i)
+            best = std::min(best, renderWhitted(scene, accel, plan, ro).seconds);
+        std::printf(
+            "whitted ray tracer    %8.1f ms/frame (BVH build %.3f s, not in the frame); raster "
+            "with "
+            "shadows is %.1fx faster\n",
+            1e3 * best, accel.stats().buildSeconds, best / withShadows);
+    }
+    return 0;
+}
+
+}  // namespace
+
+Command addCompareShadingCommand(CLI::App& app) {
+    auto args = std::make_shared<CompareArgs>();
+    CLI::App* sub = app.add_subcommand(
+        "compare-shading",
+        "Render flat, Gouraud, Phong (rasterizer) and the ray tracer side by side, labelled, "
+        "plus |Phong - ray traced|");
+    sub->add_option("scene", args->scene,
+                    "Scene file (snell JSON); omit for the built-in default scene");
+    sub->add_option("-o,--output", args->output,
+                    "Output figure (.png or .exr); the raw difference goes beside it "
+                    "as <name>-phong-vs-traced.exr")
+        ->capture_default_str();
+    sub->add_option("--width", args->width, "Width of each panel (overrides the scene)")
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--height", args->height, "Height of each panel (overrides the scene)")
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
+    sub->add_option("--diff-gain", args->diffGain, "Gain of the difference panel")
+        ->capture_default_str();
+    sub->add_option("--profile-row", args->profileRow,
+                    "Write the luminance of this row of every panel ...")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--profile-csv", args->profileCsv,
+                    "... to this CSV file (x, flat, gouraud, phong, traced)");
+    addRasterOptions(sub, args->raster);
+    return [args] { return runCompare(*args); };
+}
+
+Command addRasterBenchCommand(CLI::App& app) {
+    auto args = std::make_shared<BenchArgs>();
+    CLI::App* sub = app.add_subcommand(
+        "raster-bench",
+        "Time raster frames (ms/frame, triangles/s, with and without shadow maps) against the ray "
+        "tracer on the same scene");
+    sub->add_option("scene", args->scene,
+                    "Scene file (snell JSON); omit for the built-in default scene");
+    sub->add_option("--width", args->width, "Image width in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--height", args->height, "Image height in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
+    sub->add_option("--repeats", args->repeats, "Frames timed; the best is reported")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100));
+    sub->add_flag("!--no-whitted", args->whitted, "Skip the ray tracer comparison");
+    addRasterOptions(sub, args->raster);
+    return [args] { return runRasterBench(*args); };
+}
+
+}  // namespace snell::cli

@@ -1,0 +1,202 @@
+#include "snell/raster/raster_mesh.h"
+
+#include <cstring>
+#include <unordered_map>
+
+#include "snell/core/error.h"
+
+namespace snell {
+
+namespace {
+
+struct Vec3Hash {
+    std::size_t operator()(const Vec3& v) const {
+        std::uint64_t bits[3];
+        std::memcpy(bits, &v, sizeof bits);
+        std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+        for (std::uint64_t b : bits) h = (h ^ b) * 0x100000001b3ULL + (h >> 29);
+        return static_cast<std::size_t>(h);
+    }
+};
+
+// Index of the first vertex at each vertex's position: equal positions get equal ids.
+std::vector<unsigned> weldPositions(const std::vector<Vec3>& positions) {
+    std::unordered_map<Vec3, unsigned, Vec3Hash> first;
+    first.reserve(positions.size());
+    std::vector<unsigned> id(positions.size());
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        id[i] = first.emplace(positions[i], static_cast<unsigned>(i)).first->second;
+    return id;
+}
+
+Vec3 faceCross(const std::vector<Vec3>& p, const glm::uvec3& t) {
+    return glm::cross(p[t.y] - p[t.x], p[t.z] - p[t.x]);
+}
+
+Vec3 unitOr(const Vec3& v, const Vec3& fallback) {
+    const double length = glm::length(v);
+    return length > 0.0 ? v / length : fallback;
+}
+
+}  // namespace
+
+const char* toString(VertexNormals n) {
+    switch (n) {
+        case VertexNormals::FromMesh:
+            return "from mesh";
+        case VertexNormals::Average:
+            return "average";
+        case VertexNormals::AreaWeighted:
+            return "area-weighted";
+        case VertexNormals::AngleWeighted:
+            return "angle-weighted";
+    }
+    return "?";
+}
+
+RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
+                                const std::vector<glm::uvec3>& triangles, VertexNormals weighting,
+                                double creaseAngle) {
+    SNELL_CHECK(weighting != VertexNormals::FromMesh);
+    const std::vector<unsigned> weld = weldPositions(positions);
+    std::vector<Vec3> faceNormal(triangles.size());
+    std::vector<double> faceArea(triangles.size());
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+        const Vec3 c = faceCross(positions, triangles[f]);
+        faceArea[f] = 0.5 * glm::length(c);
+        faceNormal[f] = unitOr(c, Vec3(0.0));
+    }
+    // Faces around each welded position (compressed adjacency).
+    std::vector<unsigned> start(positions.size() + 1, 0);
+    for (const glm::uvec3& t : triangles)
+        for (int c = 0; c < 3; ++c) ++start[weld[t[c]] + 1];
+    for (std::size_t i = 0; i < positions.size(); ++i) start[i + 1] += start[i];
+    std::vector<unsigned> fill(start.begin(), start.end() - 1);
+    std::vector<std::pair<unsigned, int>> corners(3 * triangles.size());  // (face, corner)
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+        for (int c = 0; c < 3; ++c)
+            corners[fill[weld[triangles[f][c]]]++] = {static_cast<unsigned>(f), c};
+
+    auto cornerAngle = [&](unsigned f, int c) {
+        const glm::uvec3& t = triangles[f];
+        const Vec3 a = positions[t[(c + 1) % 3]] - positions[t[c]];
+        const Vec3 b = positions[t[(c + 2) % 3]] - positions[t[c]];
+        const double la = glm::length(a), lb = glm::length(b);
+        if (la == 0.0 || lb == 0.0) return 0.0;
+        return std::acos(std::clamp(glm::dot(a, b) / (la * lb), -1.0, 1.0));
+    };
+
+    const double cosCrease = std::cos(creaseAngle);
+    RasterMesh out;
+    out.triangles.resize(triangles.size());
+    out.faceNormals = faceNormal;
+    std::vector<std::vector<std::pair<Vec3, unsigned>>> vertexCache(positions.size());
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+        for (int c = 0; c < 3; ++c) {
+            const unsigned p = weld[triangles[f][c]];
+            Vec3 sum(0.0);
+            int k = 0;
+            for (unsigned i = start[p]; i < start[p + 1]; ++i) {
+                const auto [g, gc] = corners[i];
+                if (glm::dot(faceNormal[g], faceNormal[f]) < cosCrease) continue;
+                double w = 1.0;
+                if (weighting == VertexNormals::AreaWeighted) w = faceArea[g];
+                if (weighting == VertexNormals::AngleWeighted) w = cornerAngle(g, gc);
+                sum += w * faceNormal[g];
+                ++k;
+            }
+            // The lecture's N_v = (N_1 + ... + N_k) / k, then normalised.
+            const Vec3 n = unitOr(k > 0 ? sum / static_cast<double>(k) : sum, faceNormal[f]);
+            auto& cache = vertexCache[p];
+            unsigned vertex = 0;
+            bool found = false;
+            for (const auto& [cachedNormal, cachedVertex] : cache) {
+                if (cachedNormal == n) {
+                    vertex = cachedVertex;
+                    found = true;
+                    break;
+                }
+            }
+            if (!found) {
+                vertex = static_cast<unsigned>(out.positions.size());
+                out.positions.push_back(positions[triangles[f][c]]);
+                out.normals.push_back(n);
+                cache.emplace_back(n, vertex);
+            }
+            out.triangles[f][c] = vertex;
+        }
+    }
+    return out;
+}
+
+bool isClosedSurface(const std::vector<Vec3>& positions, const std::vector<glm::uvec3>& triangles) {
+    if (triangles.empty()) return false;
+    const std::vector<unsigned> weld = weldPositions(positions);
+    // Directed edge -> count; a closed, consistently wound surface has each directed
+    // edge once and its reverse once.
+    std::unordered_map<std::uint64_t, int> directed;
+    directed.reserve(3 * triangles.size());
+    auto key = [](unsigned a, unsigned b) { return (static_cast<std::uint64_t>(a) << 32) | b; };
+    for (const glm::uvec3& t : triangles) {
+        for (int c = 0; c < 3; ++c) {
+            const unsigned a = weld[t[c]], b = weld[t[(c + 1) % 3]];
+            if (a == b) continue;  // degenerate edge (e.g. at a pole)
+            if (++directed[key(a, b)] > 1) return false;
+        }
+    }
+    for (const auto& [edge, count] : directed) {
+        const unsigned a = static_cast<unsigned>(edge >> 32),
+                       b = static_cast<unsigned>(edge & 0xffffffffu);
+        if (!directed.count(key(b, a))) return false;
+    }
+    return true;
+}
+
+std::vector<RasterMesh> tessellateScene(const Scene& scene, const TessellationOptions& options) {
+    std::vector<RasterMesh> meshes;
+    meshes.reserve(scene.objects.size());
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const Object& object = scene.objects[i];
+        Mesh mesh;
+        bool closed = false;
+        switch (object.shape) {
+            case ShapeType::Sphere:
+                mesh = tessellateSphere(object.sphere, options.sphereRings, options.sphereSegments);
+                closed = true;
+                break;
+            case ShapeType::Box:
+                mesh = tessellateBox(object.box);
+                closed = true;
+                break;
+            case ShapeType::Quad:
+                mesh = tessellateQuad(object.quad);
+                break;
+            case ShapeType::Mesh:
+                mesh = object.mesh;
+                closed = isClosedSurface(mesh.positions, mesh.triangles);
+                break;
+        }
+        RasterMesh raster;
+        if (options.normals == VertexNormals::FromMesh && !mesh.normals.empty()) {
+            raster.positions = std::move(mesh.positions);
+            raster.normals = std::move(mesh.normals);
+            raster.triangles = std::move(mesh.triangles);
+            raster.faceNormals.reserve(raster.triangles.size());
+            for (const glm::uvec3& t : raster.triangles)
+                raster.faceNormals.push_back(unitOr(faceCross(raster.positions, t), Vec3(0.0)));
+        } else {
+            const VertexNormals weighting = options.normals == VertexNormals::FromMesh
+                                                ? VertexNormals::Average
+                                                : options.normals;
+            raster = averageVertexNormals(mesh.positions, mesh.triangles, weighting,
+                                          options.creaseAngle);
+        }
+        raster.object = static_cast<int>(i);
+        raster.material = object.material;
+        raster.closed = closed;
+        meshes.push_back(std::move(raster));
+    }
+    return meshes;
+}
+
+}  // namespace snell

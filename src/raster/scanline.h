@@ -1,0 +1,121 @@
+#pragma once
+// Scanline filling of one screen-space triangle (private to src/raster).
+//
+// Screen space: x to the right, y down, in pixels; pixel (i, j) has its centre at
+// (i + 0.5, j + 0.5), the same film point the ray tracer shoots through. A pixel is
+// covered when its centre lies inside the triangle, or on a top or left edge (the
+// top-left rule): rows run from ceil(y_top - 0.5) up to but excluding
+// ceil(y_bottom - 0.5), each span from ceil(x_a - 0.5) up to but excluding
+// ceil(x_b - 0.5). Every edge is evaluated from its upper endpoint to its lower one
+// (ties broken by x), so two triangles sharing an edge compute bit-identical
+// crossings x_a / x_b and each pixel along it is covered by exactly one of them.
+//
+// Interpolation follows the lecture's scanline formulas, applied to every value of
+// the vertex (depth, 1/w and each attribute, each colour channel separately):
+//   along an edge:      I_a = I_1 - (I_1 - I_2) (y_1 - y_s) / (y_1 - y_2)
+//   along the scanline: I_p = I_b - (I_b - I_a) (x_b - x_p) / (x_b - x_a)
+// In perspective-correct mode the interpolated quantities are attribute / w and
+// 1 / w, and each pixel divides them back (Heckbert & Moreton 1991); in screen mode
+// the attributes themselves are interpolated, as the lecture does.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace snell::raster_detail {
+
+struct ScreenVertex {
+    double x = 0, y = 0;                 // pixels, y down
+    double z = 0;                        // NDC depth in [-1, 1] (affine in screen space)
+    double invW = 1;                     // 1 / w_clip
+    const double* attributes = nullptr;  // K values
+};
+
+// Scratch memory for one thread: the vertex values and the two edge values of a row.
+struct ScanlineScratch {
+    std::vector<double> values;  // 3 vertices x (2 + K)
+    std::vector<double> edgeA, edgeB, pixel;
+    void reserve(int k) {
+        const std::size_t m = static_cast<std::size_t>(k) + 2;
+        values.resize(3 * m);
+        edgeA.resize(m);
+        edgeB.resize(m);
+        pixel.resize(m);
+    }
+};
+
+// Fills the triangle, calling fragment(x, y, z, attributes) for every covered pixel
+// inside [0, width) x [firstRow, endRow) (attributes already divided by 1/w in perspective
+// mode). Returns the number of fragments. Degenerate (zero-area) triangles cover nothing.
+template <typename Fragment>
+long long scanTriangle(const ScreenVertex (&input)[3], int k, bool perspective, int width,
+                       int height, int firstRow, int endRow, ScanlineScratch& scratch,
+                       Fragment&& fragment) {
+    // Canonical vertex order: by y, then by x, so every edge runs top to bottom.
+    const ScreenVertex* v[3] = {&input[0], &input[1], &input[2]};
+    auto above = [](const ScreenVertex* a, const ScreenVertex* b) {
+        return a->y < b->y || (a->y == b->y && a->x < b->x);
+    };
+    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    if (above(v[2], v[1])) std::swap(v[1], v[2]);
+    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    const double y0 = v[0]->y, y1 = v[1]->y, y2 = v[2]->y;
+    if (!(y2 > y0)) return 0;
+    // Which side of the long edge v0-v2 the middle vertex lies on (y down: < 0 is left).
+    const double side = (v[1]->x - v[0]->x) * (y2 - y0) - (y1 - y0) * (v[2]->x - v[0]->x);
+    if (side == 0.0) return 0;
+    const bool shortEdgesLeft = side < 0.0;
+
+    const std::size_t m = static_cast<std::size_t>(k) + 2;
+    double* values = scratch.values.data();
+    for (int i = 0; i < 3; ++i) {
+        double* out = values + i * m;
+        const double scale = perspective ? v[i]->invW : 1.0;
+        out[0] = v[i]->z;
+        out[1] = v[i]->invW;
+        for (int a = 0; a < k; ++a) out[2 + a] = v[i]->attributes[a] * scale;
+    }
+    const double* value[3] = {values, values + m, values + 2 * m};
+    double* edgeA = scratch.edgeA.data();
+    double* edgeB = scratch.edgeB.data();
+    double* pixel = scratch.pixel.data();
+
+    // x and values where scanline ys crosses the edge from vertex `top` to vertex `bottom`.
+    auto crossEdge = [&](int top, int bottom, double ys, double* out) {
+        const double t = (ys - v[top]->y) / (v[bottom]->y - v[top]->y);  // (y_s - y_1)/(y_2 - y_1)
+        const double* a = value[top];
+        const double* b = value[bottom];
+        for (std::size_t i = 0; i < m; ++i) out[i] = a[i] - (a[i] - b[i]) * t;
+        return v[top]->x - (v[top]->x - v[bottom]->x) * t;
+    };
+
+    const int rowBegin = std::max({0, firstRow, static_cast<int>(std::ceil(y0 - 0.5))});
+    const int rowEnd = std::min({height, endRow, static_cast<int>(std::ceil(y2 - 0.5))});
+    long long fragments = 0;
+    for (int row = rowBegin; row < rowEnd; ++row) {
+        const double ys = row + 0.5;
+        double* longValues = shortEdgesLeft ? edgeB : edgeA;
+        double* shortValues = shortEdgesLeft ? edgeA : edgeB;
+        const double xLong = crossEdge(0, 2, ys, longValues);
+        const double xShort =
+            ys < y1 ? crossEdge(0, 1, ys, shortValues) : crossEdge(1, 2, ys, shortValues);
+        const double xa = shortEdgesLeft ? xShort : xLong;
+        const double xb = shortEdgesLeft ? xLong : xShort;
+        const int colBegin = std::max(0, static_cast<int>(std::ceil(xa - 0.5)));
+        const int colEnd = std::min(width, static_cast<int>(std::ceil(xb - 0.5)));
+        if (colBegin >= colEnd) continue;
+        const double span = xb - xa;
+        for (int col = colBegin; col < colEnd; ++col) {
+            const double s = (xb - (col + 0.5)) / span;  // (x_b - x_p) / (x_b - x_a)
+            for (std::size_t i = 0; i < m; ++i) pixel[i] = edgeB[i] - (edgeB[i] - edgeA[i]) * s;
+            if (perspective) {
+                const double w = 1.0 / pixel[1];
+                for (std::size_t i = 2; i < m; ++i) pixel[i] *= w;
+            }
+            fragment(col, row, pixel[0], pixel + 2);
+            ++fragments;
+        }
+    }
+    return fragments;
+}
+
+}  // namespace snell::raster_detail

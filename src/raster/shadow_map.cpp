@@ -1,0 +1,164 @@
+#include "snell/raster/shadow_map.h"
+
+#include <tbb/parallel_for.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <limits>
+
+#include "pipeline.h"
+#include "snell/core/error.h"
+
+namespace snell {
+
+using raster_detail::Cull;
+using raster_detail::drawTriangles;
+using raster_detail::PipelineScratch;
+using raster_detail::PipelineStats;
+using raster_detail::Viewport;
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+Vec3 anyPerpendicular(const Vec3& v) {
+    const Vec3 helper = std::abs(v.y) < 0.9 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+    return glm::normalize(glm::cross(helper, v));
+}
+
+// Near and far planes of a perspective view from `eye` that contains the bounds.
+std::pair<double, double> depthRange(const Vec3& eye, const BoundingSphere& bounds) {
+    const double distance = glm::length(bounds.center - eye);
+    const double far = (distance + bounds.radius) * 1.01 + 1e-6;
+    const double near = std::max(far * 1e-5, (distance - bounds.radius) * 0.99);
+    return {near, far};
+}
+
+DepthView perspectiveView(const Vec3& eye, const Vec3& axis, const Vec3& up, double fov, int size,
+                          const BoundingSphere& bounds) {
+    DepthView view;
+    view.eye = eye;
+    view.axis = axis;
+    view.size = size;
+    const auto [near, far] = depthRange(eye, bounds);
+    view.clipFromWorld = glm::perspective(fov, 1.0, near, far) * glm::lookAt(eye, eye + axis, up);
+    view.texelAtUnitDepth = 2.0 * std::tan(0.5 * fov) / size;
+    return view;
+}
+
+void render(DepthView& view, const std::vector<RasterMesh>& meshes,
+            const std::vector<bool>& castsShadow) {
+    view.depth.assign(static_cast<std::size_t>(view.size) * view.size,
+                      std::numeric_limits<float>::infinity());
+    const Viewport viewport{view.size, view.size};
+    PipelineScratch scratch(1);
+    PipelineStats stats;
+    raster_detail::TransformedVertices vertices;
+    std::vector<double> depth;
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+        if (!castsShadow[m]) continue;
+        const RasterMesh& mesh = meshes[m];
+        vertices.transform(view.clipFromWorld, mesh.positions, viewport);
+        depth.resize(mesh.positions.size());
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+            depth[i] = view.depthOf(mesh.positions[i]);
+        // Both faces are drawn: the normal offset, not culling, keeps surfaces from
+        // shadowing themselves, and open meshes have no back to rely on.
+        drawTriangles(
+            vertices, mesh.triangles, mesh.triangles.size(), [](std::size_t i) { return i; },
+            depth.data(), nullptr, 1, true, Cull::None, viewport, scratch, stats,
+            [&](int x, int y, double, const double* a, int, bool) {
+                float& stored = view.depth[static_cast<std::size_t>(y) * view.size + x];
+                stored = std::min(stored, static_cast<float>(a[0]));
+            });
+    }
+}
+
+}  // namespace
+
+double DepthView::depthOf(const Vec3& p) const {
+    // Perspective: -z_view = w_clip; orthographic: measured from the eye placed behind the bounds.
+    return glm::dot(p - eye, axis);
+}
+
+BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes) {
+    Vec3 lo(kInfinity), hi(-kInfinity);
+    for (const RasterMesh& m : meshes) {
+        for (const Vec3& p : m.positions) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+    }
+    if (!(lo.x <= hi.x)) return {};
+    BoundingSphere s;
+    s.center = 0.5 * (lo + hi);
+    for (const RasterMesh& m : meshes)
+        for (const Vec3& p : m.positions) s.radius = std::max(s.radius, glm::length(p - s.center));
+    return s;
+}
+
+ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
+                     const std::vector<bool>& castsShadow, const ShadowMapOptions& options)
+    : light_(light), options_(options) {
+    SNELL_CHECK(light.type != LightType::Ambient);
+    SNELL_CHECK(options.size >= 2);
+    const BoundingSphere bounds = boundingSphere(meshes);
+    if (light.type == LightType::Distant) {
+        // Orthographic, along the beam, covering the bounding sphere.
+        DepthView view;
+        view.orthographic = true;
+        view.axis = light.direction;
+        view.size = options.size;
+        const double radius = std::max(bounds.radius, 1e-6) * 1.01;
+        view.eye = bounds.center - view.axis * (2.0 * radius);
+        view.clipFromWorld =
+            glm::ortho(-radius, radius, -radius, radius, radius, 3.0 * radius) *
+            glm::lookAt(view.eye, view.eye + view.axis, anyPerpendicular(view.axis));
+        view.texel = 2.0 * radius / options.size;
+        views_.push_back(std::move(view));
+    } else if (light.type == LightType::Spot && light.cutoff <= radians(60.0)) {
+        const double fov = std::min(2.0 * light.cutoff * 1.05 + radians(1.0), radians(130.0));
+        views_.push_back(perspectiveView(light.position, light.direction,
+                                         anyPerpendicular(light.direction), fov, options.size,
+                                         bounds));
+    } else {
+        cube_ = true;
+        // Faces +x, -x, +y, -y, +z, -z, each exactly the 90-degree pyramid around its axis.
+        const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+        const Vec3 ups[6] = {{0, 1, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 1}, {0, 1, 0}, {0, 1, 0}};
+        const int faceSize = std::max(2, options.size / 2);
+        for (int f = 0; f < 6; ++f)
+            views_.push_back(
+                perspectiveView(light.position, axes[f], ups[f], radians(90.0), faceSize, bounds));
+    }
+    tbb::parallel_for(std::size_t{0}, views_.size(),
+                      [&](std::size_t i) { render(views_[i], meshes, castsShadow); });
+}
+
+const DepthView& ShadowMap::viewFor(const Vec3& p) const {
+    if (!cube_) return views_[0];
+    const Vec3 d = p - light_.position;
+    const Vec3 a = glm::abs(d);
+    if (a.x >= a.y && a.x >= a.z) return views_[d.x >= 0.0 ? 0 : 1];
+    if (a.y >= a.z) return views_[d.y >= 0.0 ? 2 : 3];
+    return views_[d.z >= 0.0 ? 4 : 5];
+}
+
+double ShadowMap::visibility(const Vec3& p, const Vec3& ng) const {
+    const DepthView& first = viewFor(p);
+    const double texel = first.texelFootprint(std::max(first.depthOf(p), 0.0));
+    const Vec3 q = p + ng * (options_.normalOffset * texel);
+    const DepthView& view = viewFor(q);
+    const Vec4 clip = view.clipFromWorld * Vec4(q, 1.0);
+    if (!(clip.w > 0.0)) return 1.0;
+    const double x = (clip.x / clip.w + 1.0) * 0.5 * view.size;
+    const double y = (1.0 - clip.y / clip.w) * 0.5 * view.size;
+    if (!(x >= 0.0 && y >= 0.0 && x < view.size && y < view.size))
+        return 1.0;  // outside the map: lit
+    const std::size_t index =
+        static_cast<std::size_t>(static_cast<int>(y)) * view.size + static_cast<std::size_t>(x);
+    const double stored = view.depth[index];
+    const double depth = view.depthOf(q);
+    return depth <= stored + options_.depthBias * view.texelFootprint(depth) ? 1.0 : 0.0;
+}
+
+}  // namespace snell

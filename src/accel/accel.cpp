@@ -47,6 +47,24 @@ Vec3 sceneCentre(const Scene& scene) {
     return 0.5 * (lo + hi);
 }
 
+// An intersect context that carries the objects a query must look through; its filter
+// runs for every candidate hit (RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION) and rejects them.
+// The RTCIntersectContext must come first: Embree hands the filter a pointer to it.
+struct IgnoreContext {
+    RTCIntersectContext base;
+    std::span<const int> ignore;
+};
+
+void ignoreObjectsFilter(const RTCFilterFunctionNArguments* args) {
+    const auto* context = reinterpret_cast<const IgnoreContext*>(args->context);
+    for (unsigned i = 0; i < args->N; ++i) {
+        if (args->valid[i] != -1) continue;
+        const auto geomID = static_cast<int>(RTCHitN_geomID(args->hit, args->N, i));
+        if (std::find(context->ignore.begin(), context->ignore.end(), geomID) != context->ignore.end())
+            args->valid[i] = 0;
+    }
+}
+
 }  // namespace
 
 struct Accel::Impl {
@@ -88,7 +106,8 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
     rtcSetDeviceErrorFunction(impl_->device, reportEmbreeError, nullptr);
     impl_->scene = rtcNewScene(impl_->device);
     // Robust traversal: rays through shared edges and vertices never slip between triangles.
-    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+    // The context filter is only called for queries that set one (intersect with ignoreObjects).
+    rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
     rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
 
     auto addTriangles = [&](const Mesh& mesh, unsigned id) {
@@ -152,6 +171,20 @@ std::optional<RayHit> Accel::intersect(const Vec3& origin, const Vec3& direction
                   Vec2(rh.hit.u, rh.hit.v)};
 }
 
+std::optional<RayHit> Accel::intersect(const Vec3& origin, const Vec3& direction, double tMax,
+                                       std::span<const int> ignoreObjects) const {
+    if (ignoreObjects.empty()) return intersect(origin, direction, tMax);
+    IgnoreContext context;
+    rtcInitIntersectContext(&context.base);
+    context.base.filter = ignoreObjectsFilter;
+    context.ignore = ignoreObjects;
+    RTCRayHit rh = impl_->makeRay(origin - frameOrigin_, direction, tMax);
+    rtcIntersect1(impl_->scene, &context.base, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return RayHit{rh.ray.tfar, static_cast<int>(rh.hit.geomID), static_cast<int>(rh.hit.primID),
+                  Vec2(rh.hit.u, rh.hit.v)};
+}
+
 bool Accel::occluded(const Vec3& origin, const Vec3& direction, double tMax) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -160,8 +193,7 @@ bool Accel::occluded(const Vec3& origin, const Vec3& direction, double tMax) con
     return rh.ray.tfar < 0.0f;  // Embree marks an occluded ray by setting tfar to -inf
 }
 
-Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& direction,
-                        double featureSize) const {
+double Accel::spawnOffset(const Vec3& p, double featureSize) const {
     // The hit point is exact in double. What remains is its rounding to float in the
     // BVH frame (half an ulp of its largest coordinate), the rounding of the surface's
     // own vertices, and Embree's float error in the next hit test, which grows with
@@ -170,7 +202,13 @@ Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& 
     constexpr double kUlps = 8.0;
     const Vec3 local = p - frameOrigin_;
     const double magnitude = std::max({std::abs(local.x), std::abs(local.y), std::abs(local.z)});
-    const double offset = kUlps * std::numeric_limits<float>::epsilon() * (magnitude + featureSize);
+    return kUlps * std::numeric_limits<float>::epsilon() * (magnitude + featureSize);
+}
+
+Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& direction,
+                        double featureSize) const {
+    const Vec3 local = p - frameOrigin_;
+    const double offset = spawnOffset(p, featureSize);
     const Vec3 side = glm::dot(geometricNormal, direction) >= 0.0 ? geometricNormal : -geometricNormal;
     const Vec3 moved = local + offset * side;
     // Round to float here, so the double origin and the float origin Embree sees agree.

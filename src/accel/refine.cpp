@@ -68,6 +68,7 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
     s.material = object.material;
     s.t = refineDistance(object, hit.primitive, origin, dir, hit.t);
     s.p = origin + s.t * dir;
+    s.pSmooth = s.p;
     switch (object.shape) {
         case ShapeType::Sphere: {
             s.ng = glm::normalize(s.p - object.sphere.center);
@@ -119,6 +120,14 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
                 const Vec3 ns = b0 * m.normals[tri.x] + b1 * m.normals[tri.y] + b2 * m.normals[tri.z];
                 s.ns = glm::length(ns) > 0.0 ? glm::normalize(ns) : s.ng;
                 if (glm::dot(s.ns, s.ng) < 0.0) s.ns = -s.ns;
+                // Hanika's tangent-plane point: relative to the hit (not absolute), so
+                // it keeps its digits far from the origin.
+                auto lift = [&](const Vec3& v, const Vec3& vn) {
+                    return -glm::dot(s.p - v, vn) * vn;  // from p to its tangent-plane projection
+                };
+                const Vec3 lifted = b0 * lift(v0, m.normals[tri.x]) + b1 * lift(v1, m.normals[tri.y]) +
+                                    b2 * lift(v2, m.normals[tri.z]);
+                s.pSmooth = s.p + lifted;
             } else {
                 s.ns = s.ng;
             }

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "snell/scene/scene.h"
@@ -46,6 +47,10 @@ public:
 
     // Closest hit along origin + t * direction for t in (0, tMax); direction unit length.
     std::optional<RayHit> intersect(const Vec3& origin, const Vec3& direction, double tMax) const;
+    // The same, skipping every hit on the objects listed in `ignoreObjects` (found through
+    // Embree's context filter): how coincident faces and media probes see past a surface.
+    std::optional<RayHit> intersect(const Vec3& origin, const Vec3& direction, double tMax,
+                                    std::span<const int> ignoreObjects) const;
     // Whether anything blocks the segment (0, tMax).
     bool occluded(const Vec3& origin, const Vec3& direction, double tMax) const;
 
@@ -56,6 +61,9 @@ public:
     // fixed epsilon. The result is representable in float in the BVH frame.
     Vec3 spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& direction,
                      double featureSize) const;
+    // The length spawnOrigin moves a point by (before its rounding to float), metres: also
+    // the scale below which a second hit on the surface a ray just left is a self-hit.
+    double spawnOffset(const Vec3& p, double featureSize) const;
 
     // Traces recorded rays through plain rtcIntersect1 / rtcOccluded1, with no shading
     // or bookkeeping; returns the number of hits (so the work cannot be optimised away).

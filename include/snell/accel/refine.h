@@ -18,6 +18,11 @@ struct SurfaceHit {
     int primitive = 0;
     int material = 0;
     double featureSize = 0.0;  // size of the primitive hit, metres (for ray offsets)
+    // The point on the smooth surface that the vertex normals describe, for shadow-ray
+    // origins (Hanika, "Hacking the Shadow Terminator", Ray Tracing Gems II ch. 4): p
+    // projected onto each vertex's tangent plane, blended by the barycentrics. Equal to p
+    // except on meshes with vertex normals.
+    Vec3 pSmooth{0.0};
 };
 
 // Distance from origin along dir (unit) to the exact primitive nearest `tApprox`.

@@ -3,6 +3,13 @@
 // ray each, ideal mirror reflection, and Snell refraction weighted by Fresnel, up to
 // a depth limit and a throughput cutoff (Whitted 1980, "An Improved Illumination
 // Model for Shaded Display").
+//
+// Conventions (DESIGN.md): directions point away from the surface (wo toward the
+// viewer); geometric normals point out of objects and alone decide which side a ray is
+// on; shading normals only bend directions. At a dielectric interface eta = n_t / n_i
+// and radiance scales by T / eta^2. Which medium a ray is in is tracked per path by a
+// MediumStack (nested dielectrics, Schmidt and Budge 2002); docs/refraction.md
+// describes the rules, shadow rays through glass and the stiff cases.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -14,6 +21,31 @@
 
 namespace snell {
 
+// The dielectric objects a ray path is inside, innermost last (Schmidt and Budge 2002,
+// "Simple Nested Dielectrics in Ray Traced Images", JGT 7(2)): the innermost medium
+// decides the index, so overlapping objects resolve to the one entered last, and a face of
+// an object the path is inside but not innermost in is no interface at all (eta = 1).
+// A fixed capacity keeps it on the stack; deeper nesting drops the outermost entry.
+struct MediumStack {
+    static constexpr int kCapacity = 8;
+    struct Entry {
+        int object = -1;   // index into Scene::objects
+        double ior = 1.0;  // its index of refraction
+    };
+    std::array<Entry, kCapacity> entries{};
+    int size = 0;
+    double outsideIor = 1.0;  // the medium around every object (Scene::outsideIor)
+
+    // Index of the medium the ray travels in.
+    double ior() const {
+        return size > 0 ? entries[static_cast<std::size_t>(size - 1)].ior : outsideIor;
+    }
+    bool contains(int object) const;
+    // The stack after crossing into `object` / out of it (unchanged if it was not inside).
+    MediumStack entered(int object, double ior) const;
+    MediumStack left(int object) const;
+};
+
 // Per-thread state of one render: counters and, for `snell bench`, the rays traced
 // and the time spent on each ray kind.
 struct TraceContext {
@@ -22,19 +54,66 @@ struct TraceContext {
     bool timed = false;  // measure each ray kind's own time (its query and its shading)
     std::array<std::uint64_t, kRayKinds> ticksByKind{};
     std::uint64_t childTicks = 0;  // bookkeeping of the timer: ticks of nested rays
+    // Diagnostics for the stiff-case tests (docs/refraction.md).
+    std::uint64_t selfHits = 0;         // secondary rays that found the surface they left
+    std::uint64_t shadowsBlocked = 0;   // shadow rays that found something in the way
+    std::uint64_t coincidentFaces = 0;  // dielectric faces merged into one interface
+    std::uint64_t totalInternalReflections = 0;
+    std::uint64_t mediaOverflows = 0;  // paths nested deeper than MediumStack::kCapacity
 };
 
 // A cheap monotonic tick counter for the timed bench run (TSC on x86-64).
 std::uint64_t readTicks();
 
+struct WhittedOptions {
+    // Shadow rays from meshes with vertex normals start at Hanika's smooth-surface point
+    // (SurfaceHit::pSmooth) instead of the flat triangle: no shadow-terminator steps.
+    bool terminatorFix = true;
+    // Dielectric faces closer than the ray offset (glass resting on water) are one
+    // interface with the ratio of the two indices (Schmidt and Budge 2002).
+    bool mergeCoincidentFaces = true;
+};
+
 class WhittedIntegrator {
-public:
-    WhittedIntegrator(const Scene& scene, const Accel& accel, const Plan& plan);
+  public:
+    WhittedIntegrator(const Scene& scene, const Accel& accel, const Plan& plan,
+                      const WhittedOptions& options = {});
 
-    // Radiance arriving at `origin` from direction -dir (dir unit, pointing away).
+    // Radiance arriving at `origin` from direction -dir (dir unit, pointing away). The
+    // media around `origin` are found by mediaAt() (cached for the camera position).
     Color radiance(const Vec3& origin, const Vec3& dir, TraceContext& context) const;
+    Color radiance(const Vec3& origin, const Vec3& dir, const MediumStack& media,
+                   TraceContext& context) const;
 
-private:
+    // The dielectric objects containing p, outermost first: a probe ray from p counts the
+    // faces it leaves without having entered them.
+    MediumStack mediaAt(const Vec3& p) const;
+
+    // What fraction of light gets from origin along dir over `distance` (0 blocked, 1
+    // free); glass with shadow_transmission tints the ray by its transmittance at each
+    // face and lets it through unrefracted.
+    Color transmission(const Vec3& origin, const Vec3& dir, double distance,
+                       TraceContext& context) const;
+
+  private:
+    // A ray and the surface it was spawned from (for the self-hit diagnostic).
+    struct Ray {
+        Vec3 origin{0.0};
+        Vec3 dir{0.0};
+        int fromObject = -1;     // object the ray leaves, -1 for camera rays
+        int fromPrimitive = -1;  // primitive it leaves
+        Vec3 fromPoint{0.0};     // exact point it leaves
+        double offset = 0.0;     // how far spawnOrigin moved it
+    };
+    // One crossing of a dielectric interface: the indices on both sides and the media beyond.
+    struct Interface {
+        double etaI = 1.0;  // index on the incident side
+        double etaT = 1.0;  // index on the transmitted side
+        MediumStack beyond;
+        Vec3 farPoint{0.0};  // the farthest of the coincident faces crossed
+        double featureSize = 0.0;
+        Color transmittance{1.0};  // product over the faces crossed
+    };
     // Starts and stops timing one ray of `kind`; its nested rays' time is excluded.
     struct KindTimer {
         TraceContext& context;
@@ -43,20 +122,29 @@ private:
         KindTimer(TraceContext& c, RayKind k);
         ~KindTimer();
     };
-    Color trace(const Vec3& origin, const Vec3& dir, RayKind kind, int depth, const Color& throughput,
-                TraceContext& context) const;
+    Ray spawn(const SurfaceHit& hit, const Vec3& point, const Vec3& sideNormal,
+              const Vec3& dir) const;
+    Color trace(const Ray& ray, RayKind kind, int depth, const Color& throughput,
+                const MediumStack& media, TraceContext& context) const;
     // Ambient plus every direct light that is not shadowed, by the scene's model.
-    Color directLight(const SurfaceHit& hit, const Material& material, const Vec3& wo, const Vec3& n,
-                      const Vec3& sideNormal, TraceContext& context) const;
-    Color dielectric(const SurfaceHit& hit, const Material& material, const Vec3& wo, int depth,
-                     const Color& throughput, TraceContext& context) const;
-    bool visible(const Vec3& origin, const Vec3& dir, double distance, TraceContext& context) const;
+    Color directLight(const SurfaceHit& hit, const Material& material, const Vec3& wo,
+                      const Vec3& n, const Vec3& sideNormal, TraceContext& context) const;
+    Color dielectric(const Ray& ray, const SurfaceHit& hit, const Material& material, int depth,
+                     const Color& throughput, const MediumStack& media,
+                     TraceContext& context) const;
+    Interface crossInterface(const Ray& ray, const SurfaceHit& hit, const MediumStack& media,
+                             TraceContext& context) const;
+    bool isSelfHit(const Ray& ray, const SurfaceHit& hit) const;
 
     const Scene& scene_;
     const Accel& accel_;
     const Plan& plan_;
+    WhittedOptions options_;
     Color ambient_;
     std::vector<const Light*> directLights_;
+    int dielectricObjects_ = 0;
+    bool anyShadowTransmission_ = false;
+    MediumStack cameraMedia_;
 };
 
 }  // namespace snell

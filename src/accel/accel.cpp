@@ -216,7 +216,7 @@ Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& 
     return asFloat + frameOrigin_;
 }
 
-std::size_t Accel::traceRaw(const std::vector<RecordedRay>& rays) const {
+std::size_t Accel::traceRaw(std::span<const RecordedRay> rays) const {
     std::size_t hits = 0;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);

@@ -31,9 +31,8 @@ double timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::ta
     constexpr std::size_t kChunk = 4096;
     arena.execute([&] {
         tbb::parallel_for(std::size_t{0}, (rays.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
-            const auto first = rays.begin() + static_cast<std::ptrdiff_t>(chunk * kChunk);
-            const auto last = rays.begin() + static_cast<std::ptrdiff_t>(std::min(rays.size(), (chunk + 1) * kChunk));
-            accel.traceRaw(std::vector<RecordedRay>(first, last));
+            const std::size_t first = chunk * kChunk;
+            accel.traceRaw(std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)));
         });
     });
     return seconds(start);

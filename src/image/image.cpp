@@ -56,8 +56,11 @@ void writeImage(const std::string& path, const Image& image, const ImageMetadata
     checkWritableImagePath(path);
     const std::filesystem::path target(path);
     // Same folder, so the rename is atomic; the extension stays so OIIO picks the format.
-    const std::string temporary =
-        (folderOf(path) / ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) + target.extension().string())).string();
+    std::string temporaryName = ".";  // built by appending: GCC 12 warns falsely on operator+ chains
+    temporaryName += target.stem().string();
+    temporaryName += ".tmp-" + std::to_string(getpid());
+    temporaryName += target.extension().string();
+    const std::string temporary = (folderOf(path) / temporaryName).string();
 
     OIIO::ImageSpec spec(image.width, image.height, 3, kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
     for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);

@@ -67,7 +67,7 @@ public:
 
     // Traces recorded rays through plain rtcIntersect1 / rtcOccluded1, with no shading
     // or bookkeeping; returns the number of hits (so the work cannot be optimised away).
-    std::size_t traceRaw(const std::vector<RecordedRay>& rays) const;
+    std::size_t traceRaw(std::span<const RecordedRay> rays) const;
 
     const AccelStats& stats() const { return stats_; }
     const Vec3& frameOrigin() const { return frameOrigin_; }

@@ -17,7 +17,8 @@ Plan makePlan(const Scene& scene) {
         if (!materialUsed[i]) continue;
         const Material& m = scene.materials[i];
         anyMirror |= maxComponent(m.kr) > 0.0;
-        anyGlass |= m.type == MaterialType::Dielectric;
+        anyGlass |= m.type == MaterialType::Dielectric || m.type == MaterialType::RoughDielectric;
+        plan.monteCarlo |= m.type == MaterialType::RoughDielectric || m.type == MaterialType::DiffuseTransmission;
         plan.emission |= maxComponent(m.emission) > 0.0;
     }
     const bool geometry = !scene.objects.empty();
@@ -45,6 +46,10 @@ Plan makePlan(const Scene& scene) {
                            plan.refraction ? "a material is glass (Snell + Fresnel)"
                                            : (!anyGlass ? "no glass material in use" : "max_depth = 0")});
     plan.stages.push_back({"emission", plan.emission, plan.emission ? "a material emits" : "no emitting material"});
+    plan.monteCarlo = geometry && plan.monteCarlo;
+    plan.stages.push_back({"monte carlo", plan.monteCarlo,
+                           plan.monteCarlo ? "a material is rough glass or diffuse transmission: progressive path tracing"
+                                           : "no stochastic material in use (force with --mode mc)"});
     return plan;
 }
 
@@ -73,7 +78,11 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
     }
     os << "materials: " << scene.materials.size() << "\n";
     for (const Material& m : scene.materials) {
-        os << "  " << m.name << ": " << (m.type == MaterialType::Dielectric ? "glass, ior " + std::to_string(m.ior) : "opaque")
+        os << "  " << m.name << ": " << (m.type == MaterialType::Dielectric        ? "glass, ior " + std::to_string(m.ior)
+            : m.type == MaterialType::RoughDielectric  ? "rough glass, ior " + std::to_string(m.ior) +
+                                                             ", roughness " + std::to_string(m.roughness)
+            : m.type == MaterialType::DiffuseTransmission ? std::string("diffuse transmission")
+                                                          : std::string("opaque"))
            << ", kd " << m.kd << ", ks " << m.ks << ", n " << m.exponent << ", kr " << m.kr << "\n";
     }
     os << "stages:\n";

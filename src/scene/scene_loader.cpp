@@ -206,9 +206,16 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     m.name = name;
     m.shadowTransmission = shadowTransmissionDefault;
     m.type = r.choice<MaterialType>("type", MaterialType::Opaque,
-                                    {{"opaque", MaterialType::Opaque}, {"glass", MaterialType::Dielectric}});
-    const bool glass = m.type == MaterialType::Dielectric;
-    if (glass) {  // glass defaults: no diffuse or ambient term of its own
+                                    {{"opaque", MaterialType::Opaque},
+                                     {"glass", MaterialType::Dielectric},
+                                     {"rough_glass", MaterialType::RoughDielectric},
+                                     {"diffuse_transmission", MaterialType::DiffuseTransmission}});
+    const bool rough = m.type == MaterialType::RoughDielectric;
+    const bool milk = m.type == MaterialType::DiffuseTransmission;
+    // Rough glass refracts like glass (ior, transmittance, a medium inside); only its
+    // interface is a microfacet one (materials/rough_dielectric.h).
+    const bool glass = m.type == MaterialType::Dielectric || rough;
+    if (glass || milk) {  // glass defaults: no diffuse or ambient term of its own
         m.ka = Color(0.0);
         m.kd = Color(0.0);
     }
@@ -222,7 +229,19 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
         m.ior = r.number("ior", m.ior, 1.0, 100.0, "an index of refraction");
         m.transmittance = r.color("transmittance", m.transmittance, 1.0);
         m.shadowTransmission = r.boolean("shadow_transmission", m.shadowTransmission);
-        if (!glass) r.failAt("ior", "\"ior\" needs \"type\": \"glass\"");
+        if (!glass) r.failAt("ior", "\"ior\" needs \"type\": \"glass\" or \"rough_glass\"");
+    }
+    if (rough || r.has("roughness")) {
+        if (!rough) r.failAt("roughness", "\"roughness\" needs \"type\": \"rough_glass\"");
+        m.roughness = r.number("roughness", m.roughness, 0.0, 1.0, "a roughness (GGX alpha = roughness^2)");
+    }
+    if (milk || r.has("reflectance")) {
+        if (!milk) r.failAt("reflectance", "\"reflectance\" needs \"type\": \"diffuse_transmission\"");
+        m.transmittance = r.color("transmittance", Color(0.8), 1.0);
+        m.reflectance = r.color("reflectance", m.reflectance, 1.0);
+        for (int c = 0; c < 3; ++c)
+            if (m.transmittance[c] + m.reflectance[c] > 1.0)
+                r.failAt("reflectance", "transmittance + reflectance must not exceed 1 in any channel");
     }
     r.finish();
     return m;

@@ -23,6 +23,7 @@ struct Plan {
     bool antialiasing = false;      // spp > 1
     bool ambient = false;           // some ambient light
     bool emission = false;          // some material emits
+    bool monteCarlo = false;        // some material in use is stochastic (rough glass, milk glass)
     int lightsByType[4] = {0, 0, 0, 0};  // indexed by LightType
     std::vector<Stage> stages;      // the above, with reasons, in pipeline order
 };

@@ -32,6 +32,12 @@ enum class ReflectionModel {
 enum class MaterialType {
     Opaque,      // the reflection model only (plus optional mirror kr)
     Dielectric,  // smooth glass: Snell refraction with Fresnel (issue: refraction)
+    // Frosted glass: GGX microfacet dielectric (Walter et al. 2007), rendered by Monte
+    // Carlo (integrators/path_tracer.h); `roughness` r in [0, 1], alpha = r^2.
+    RoughDielectric,
+    // Milk glass: a thin layer that transmits diffusely (cosine lobe on the far side) and
+    // optionally reflects diffusely; no refraction, no medium inside. Monte Carlo only.
+    DiffuseTransmission,
 };
 
 // A material. Lecture parameters: Ka, Kd (RGB), Ks (scalar, independent of colour, as
@@ -48,6 +54,8 @@ struct Material {
     double ior = 1.5;     // dielectric: index of refraction inside the object
     Color transmittance{1.0};  // dielectric: colour multiplying refracted light, [0, 1]
     bool shadowTransmission = false;  // dielectric: let shadow rays pass, tinted, unrefracted
+    double roughness = 0.3;  // rough dielectric: user-facing roughness in [0, 1]; GGX alpha = r^2
+    Color reflectance{0.0};  // diffuse transmission: diffusely reflected fraction, RGB in [0, 1]
 };
 
 enum class LightType { Ambient, Point, Spot, Distant };

@@ -1,0 +1,78 @@
+#pragma once
+// Monte Carlo radiance estimator for frosted and milk glass (issue 5): one random path
+// per call, through smooth, rough (GGX, materials/rough_dielectric.h) and diffusely
+// transmitting (materials/diffuse_transmission.h) interfaces.
+//
+// Conventions (DESIGN.md): directions point away from the surface (wo toward where the
+// path came from); geometric normals point out of objects and alone decide which side a
+// path is on (inside or outside the glass); shading normals only orient the BSDF frame.
+// At a crossing eta = n_transmitted / n_incident; radiance scales by 1 / eta^2.
+//
+// What a path does at each kind of surface:
+//   opaque      emission + ambient Ka Ia + next-event estimation (one shadow ray per
+//               point, spot and distant light) with the *physical* model (Lambert +
+//               normalised Phong) whatever the scene's reflection_model; the path then
+//               continues only along the ideal mirror (kr), else ends. Opaque surfaces
+//               scatter no diffuse indirect light: as in the Whitted tracer, so that a
+//               smooth-glass MC render converges to the Whitted image.
+//   glass       smooth dielectric: reflect with probability F, else refract (weight
+//               transmittance / eta^2). Also used for rough glass with
+//               effectivelySmooth(alpha) and for index-matched interfaces (eta = 1).
+//   rough_glass NEE through the microfacet BSDF (reflection and transmission: a light
+//               on the far side is seen through the frosted surface), then a
+//               visible-normal sample (Heitz 2018) chooses reflection or refraction.
+//   diffuse_transmission  NEE with f = reflectance/pi or transmittance/pi, then a
+//               cosine sample on the reflected or transmitted side.
+// Emissive surfaces are found only by the path (they are not sampled as lights), so
+// nothing is counted twice. Point/spot/distant lights are delta lights: found only by
+// NEE. Russian roulette by throughput (pbrt-v4 style, with the eta^2 factors taken out
+// so that paths inside dense glass are not killed for their radiance scaling) starts
+// after `rouletteDepth` bounces. The camera and lights are assumed to be in the outside
+// medium (Scene::outsideIor); nested media are not tracked here.
+#include <cstdint>
+#include <vector>
+
+#include "snell/accel/accel.h"
+#include "snell/integrators/ray_counts.h"
+#include "snell/sampling/rng.h"
+#include "snell/scene/scene.h"
+
+namespace snell {
+
+struct PathOptions {
+    int maxDepth = 64;      // interface events (reflection, refraction) per path
+    int rouletteDepth = 3;  // bounces before Russian roulette may end a path
+};
+
+// Per-thread counters of one render.
+struct PathContext {
+    RayCounts counts;
+    std::uint64_t lostSamples = 0;  // BSDF samples lost (microfacet energy loss, side mismatch)
+};
+
+class PathTracer {
+  public:
+    PathTracer(const Scene& scene, const Accel& accel, const PathOptions& options = {});
+
+    // One sample of the radiance arriving at `origin` along -dir (dir unit). The random
+    // numbers come from `stream` in a fixed order, so a (pixel, sample) key fixes the path.
+    Color radiance(const Vec3& origin, const Vec3& dir, SampleStream& stream,
+                   PathContext& context) const;
+
+    const PathOptions& options() const { return options_; }
+
+  private:
+    // Light from the point/spot/distant lights reflected or transmitted at `p` toward wo,
+    // for a BSDF given as a callback f(wi) (colour, cosine included).
+    template <typename Bsdf>
+    Color nextEvent(const Vec3& p, const Vec3& ng, double featureSize, Bsdf&& f,
+                    PathContext& context) const;
+
+    const Scene& scene_;
+    const Accel& accel_;
+    PathOptions options_;
+    Color ambient_;
+    std::vector<const Light*> directLights_;
+};
+
+}  // namespace snell

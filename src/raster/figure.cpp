@@ -116,9 +116,13 @@ Image composePanels(const std::vector<Panel>& panels, int gap, int scale) {
         for (int x = 0; x < out.width; ++x) out.set(x, y, background);
     for (int i = 0; i < count; ++i) {
         const int x0 = gap + i * (w + gap);
-        const int textX =
-            x0 + std::max(0, (w - textWidth(panels[static_cast<std::size_t>(i)].label, scale)) / 2);
-        drawText(out, textX, gap, panels[static_cast<std::size_t>(i)].label, ink, scale);
+        // Labels too wide for their panel drop to the unscaled font, then lose characters.
+        std::string label = panels[static_cast<std::size_t>(i)].label;
+        int labelScale = scale;
+        if (textWidth(label, labelScale) > w) labelScale = 1;
+        while (!label.empty() && textWidth(label, labelScale) > w) label.pop_back();
+        const int textX = x0 + std::max(0, (w - textWidth(label, labelScale)) / 2);
+        drawText(out, textX, gap + (scale - labelScale) * kGlyphHeight / 2, label, ink, labelScale);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
                 out.set(x0 + x, strip + y, panels[static_cast<std::size_t>(i)].image.at(x, y));

@@ -1,6 +1,7 @@
 #include "snell/raster/raster_mesh.h"
 
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 
 #include "snell/core/error.h"
@@ -19,13 +20,25 @@ struct Vec3Hash {
     }
 };
 
-// Index of the first vertex at each vertex's position: equal positions get equal ids.
+// Index of the first vertex at each vertex's position: positions closer than 1e-9 of the
+// mesh's extent get equal ids. Tessellations compute the same point twice in different
+// ways (sin(2 pi) is not 0, the poles of a UV sphere), so exact equality is not enough.
 std::vector<unsigned> weldPositions(const std::vector<Vec3>& positions) {
+    Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (const Vec3& p : positions) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const double extent = positions.empty() ? 1.0 : std::max(maxComponent(hi - lo), 1e-300);
+    const double cell = 1e-9 * extent;
     std::unordered_map<Vec3, unsigned, Vec3Hash> first;
     first.reserve(positions.size());
     std::vector<unsigned> id(positions.size());
-    for (std::size_t i = 0; i < positions.size(); ++i)
-        id[i] = first.emplace(positions[i], static_cast<unsigned>(i)).first->second;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+        const Vec3 key =
+            glm::round((positions[i] - lo) / cell) + Vec3(0.0);  // + 0 turns -0 into +0
+        id[i] = first.emplace(key, static_cast<unsigned>(i)).first->second;
+    }
     return id;
 }
 

@@ -98,8 +98,9 @@ int attributeCount(Shading shading, int lights) {
 
 struct MeshSetup {
     TransformedVertices vertices;
-    std::vector<double> front, back;  // attributes per vertex; back empty when shared or unused
-    std::vector<Color> faceColors;    // flat: per (triangle, side), 1 + lights colours
+    std::vector<double> front, back;   // attributes per vertex; back empty when shared or unused
+    std::vector<Color> faceColors;     // flat: per (triangle, side), 1 + lights colours
+    std::vector<std::uint8_t> smooth;  // phong: vertex normals differ from the face normal
     Cull cull = Cull::None;
     std::vector<std::vector<std::uint32_t>> bins;  // triangles per band of rows, in order
 };
@@ -252,6 +253,15 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                 });
             });
         }
+        if (shading == Shading::Phong) {
+            setup.smooth.resize(mesh.triangles.size());
+            for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+                const glm::uvec3 tri = mesh.triangles[t];
+                const Vec3& nf = mesh.faceNormals[t];
+                setup.smooth[t] = mesh.normals[tri.x] != nf || mesh.normals[tri.y] != nf ||
+                                  mesh.normals[tri.z] != nf;
+            }
+        }
         // Binning, in triangle order.
         setup.bins.assign(static_cast<std::size_t>(bandCount), {});
         const auto& codes = setup.vertices.outcodes;
@@ -344,12 +354,14 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                     if (glm::dot(ns, ng) < 0.0) ns = -ns;
                     const Vec3 n = front ? ns : -ns;
                     const Vec3 wo = glm::normalize(eye - p);
+                    const bool smoothFace = setup.smooth[static_cast<std::size_t>(triangle)] != 0;
                     L = base;
                     for (int l = 0; l < lightCount; ++l) {
                         const auto sample = illuminate(*lights[static_cast<std::size_t>(l)], p);
-                        if (!sample || glm::dot(sample->wi, sideNormal) <= 0.0 ||
-                            glm::dot(sample->wi, n) <= 0.0)
-                            continue;
+                        // As the ray tracer: on a smooth triangle the shading normal alone
+                        // says whether the light is above the surface; on a flat one the face too.
+                        if (!sample || glm::dot(sample->wi, n) <= 0.0) continue;
+                        if (!smoothFace && glm::dot(sample->wi, sideNormal) <= 0.0) continue;
                         const double v = visibility(l);
                         if (v > 0.0)
                             L += v * reflectDirect(scene.model, material, n, wo, sample->wi,

@@ -54,5 +54,27 @@ TEST(Fresnel, RefractObeysSnellsLaw) {
     }
 }
 
+// The formula's own rounding, against the textbook form in 80-bit long double (11
+// more bits): leaving dense glass (eta = 1/10, 1/2.42, 1/1.5) and entering it, R is
+// within 16 ulps (u = 2^-53) relative. The reference starts from the same double
+// g^2 = c^2 + (eta^2 - 1): near the critical angle that sum's rounding is amplified by
+// |eta^2 - 1| / g^2 in any form (R's infinite slope there, NUMERICS.md), so it is an
+// input here. Before the direct r_p form for eta < 1 this was 6429 ulps at eta = 1/10.
+TEST(Fresnel, AccurateLeavingDenseMediaAgainstLongDouble) {
+    for (double eta : {0.1, 1.0 / 2.42, 1.0 / 1.5, 1.5, 10.0}) {
+        const double cosCritical = eta < 1.0 ? std::sqrt(1.0 - eta * eta) : 0.0;
+        for (int i = 1; i < 200; ++i) {
+            const double c = cosCritical + (1.0 - cosCritical) * i / 200.0;
+            const double q = (eta - 1.0) * (eta + 1.0);
+            const long double g = std::sqrt(static_cast<long double>(c * c + q));
+            const long double cl = c, el = eta;
+            const long double rs = (cl - g) / (cl + g), rp = (el * el * cl - g) / (el * el * cl + g);
+            const long double expected = 0.5L * (rs * rs + rp * rp);
+            EXPECT_LE(std::abs(fresnelDielectric(c, eta) - expected), 16.0L * 0x1.0p-53L * expected)
+                << "eta=" << eta << " cos=" << c;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace snell

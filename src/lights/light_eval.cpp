@@ -16,7 +16,7 @@ double attenuationFactor(const Light& light, double r) {
 double spotConeFactor(const Light& light, double cosTheta) {
     const double cosOuter = std::cos(light.cutoff);
     if (cosTheta < cosOuter) return 0.0;
-    if (light.falloff == SpotFalloff::Lecture) return std::pow(cosTheta, light.falloffExponent);
+    if (light.falloff == SpotFalloff::Lecture) return powExponent(cosTheta, light.falloffExponent);
     // KHR_lights_punctual, "Inner and Outer Cone Angles": a squared linear ramp in cos.
     const double cosInner = std::cos(light.innerCone);
     const double scale = 1.0 / std::max(1e-3, cosInner - cosOuter);

@@ -33,7 +33,10 @@ double fresnelDielectric(double cosThetaI, double eta) {
     const double rs = -q / (cPlusG * cPlusG);
     const double eta2 = eta * eta;
     const double pDen = eta2 * c + g;
-    const double rp = q * ((eta2 + 1.0) * c * c - 1.0) / (pDen * pDen);
+    // The q form of r_p cancels in (eta^2 + 1) c^2 - 1 when light leaves a much denser
+    // medium (eta well below 1, c near 1): 288 ulps at n = 10. There the direct form has
+    // no cancellation (eta^2 c << g), and near eta = 1 the q form is the exact one.
+    const double rp = q < -0.25 ? (eta2 * c - g) / pDen : q * ((eta2 + 1.0) * c * c - 1.0) / (pDen * pDen);
     return std::clamp(0.5 * (rs * rs + rp * rp), 0.0, 1.0);
 }
 

@@ -9,7 +9,7 @@ Color reflectDirect(ReflectionModel model, const Material& material, const Vec3&
     double specular = 0.0;
     if (material.ks > 0.0) {
         const double cosR = glm::dot(reflect(wi, n), wo);  // R.V
-        if (cosR > 0.0) specular = material.ks * std::pow(cosR, material.exponent);
+        if (cosR > 0.0) specular = material.ks * powExponent(cosR, material.exponent);
     }
     if (model == ReflectionModel::Lecture) return incident * (material.kd * cosL + specular);
     const double lobeNorm = (material.exponent + 2.0) / (2.0 * kPi);

@@ -34,6 +34,24 @@ inline bool isFinite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// x^n for x in [0, 1] (cosines). Phong and spot exponents are usually whole numbers;
+// for those up to 1024 repeated squaring is several times faster than std::pow. Each
+// squaring doubles the relative error of the power so far, so the result is within
+// about (n + 2 log2 n) ulps: 4.5e-14 relative at n = 200, against std::pow's 1 ulp.
+inline double powExponent(double x, double n) {
+    if (n >= 0.0 && n <= 1024.0 && n == std::floor(n)) {
+        auto k = static_cast<unsigned>(n);
+        double result = 1.0, base = x;
+        while (k) {
+            if (k & 1u) result *= base;
+            base *= base;
+            k >>= 1u;
+        }
+        return result;
+    }
+    return std::pow(x, n);
+}
+
 // Reflect wo (pointing away from the surface) about n: the mirror direction, also away.
 inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return 2.0 * glm::dot(wo, n) * n - wo; }
 

@@ -87,6 +87,10 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
     }
     os << "stages:\n";
     for (const Stage& s : plan.stages) os << "  " << (s.used ? "[run]  " : "[skip] ") << s.name << ": " << s.reason << "\n";
+    // The rasterizer (render --mode raster) has no rays: docs/raster.md.
+    if (plan.mirrorReflection || plan.refraction)
+        os << "raster mode cannot draw:" << (plan.mirrorReflection ? " mirror reflection (kr: local terms only)" : "")
+           << (plan.refraction ? " refraction (glass: drawn opaque with its Ka, Kd, Ks)" : "") << "\n";
 }
 
 }  // namespace snell

@@ -262,23 +262,32 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                                   mesh.normals[tri.z] != nf;
             }
         }
-        // Binning, in triangle order.
+        // Binning, in triangle order. Triangles entirely outside the frustum and back
+        // faces of one-sided meshes are dropped here, once, rather than in every band;
+        // the counts are made here too, so they do not depend on the number of bands.
         setup.bins.assign(static_cast<std::size_t>(bandCount), {});
         const auto& codes = setup.vertices.outcodes;
         const auto& sv = setup.vertices.screen;
+        stats.triangles += static_cast<long long>(mesh.triangles.size());
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
             const glm::uvec3 tri = mesh.triangles[t];
             const std::uint32_t c0 = codes[tri.x], c1 = codes[tri.y], c2 = codes[tri.z];
             int firstBand = 0, lastBand = bandCount - 1;
             if (c0 & c1 & c2) {
-                firstBand = lastBand = 0;  // rejected in band 0, which counts it
-            } else if ((c0 | c1 | c2) == 0) {
+                ++stats.outside;
+                continue;
+            }
+            if ((c0 | c1 | c2) == 0) {
+                if (setup.cull == Cull::BackFaces &&
+                    !(raster_detail::signedArea(sv[tri.x], sv[tri.y], sv[tri.z]) < 0.0)) {
+                    ++stats.culled;
+                    continue;
+                }
                 const double yMin = std::min({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
                 const double yMax = std::max({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
-                const int rowBegin =
-                    std::clamp(static_cast<int>(std::ceil(yMin - 0.5)), 0, height - 1);
-                const int rowEnd =
-                    std::clamp(static_cast<int>(std::ceil(yMax - 0.5)), rowBegin + 1, height);
+                const int rowBegin = std::max(0, static_cast<int>(std::ceil(yMin - 0.5)));
+                const int rowEnd = std::min(height, static_cast<int>(std::ceil(yMax - 0.5)));
+                if (rowBegin >= rowEnd) continue;  // between two rows of pixel centres
                 firstBand = rowBegin / bandHeight;
                 lastBand = (rowEnd - 1) / bandHeight;
             }
@@ -379,9 +388,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     arena.execute([&] { tbb::parallel_for(0, bandCount, [&](int band) { drawBand(band); }); });
     PipelineStats total;
     for (const PipelineStats& s : bandStats) total.add(s);
-    stats.triangles = total.trianglesIn;
-    stats.culled = total.culled;
-    stats.outside = total.outside;
+    stats.culled += total.culled;  // clipped back faces, counted in the first band
     stats.clipped = total.clipped;
     stats.fragments = total.fragments;
     stats.drawSeconds = secondsSince(stageStart);

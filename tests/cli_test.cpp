@@ -93,5 +93,22 @@ TEST_F(CliTest, InfoPrintsThePlan) {
     EXPECT_NE(r.output.find("[skip] mirror reflection: no material in use has kr > 0"), std::string::npos) << r.output;
 }
 
+// The whole default refraction sweep through the command: three tracers, every enforced
+// record within its derived tolerance (docs/validation.md), CSV and JSON written.
+TEST_F(CliTest, ValidateRefractionDefaultSweepPasses) {
+    const test::CommandResult r =
+        test::runSnell("validate refraction --csv " + dir_ + "/v.csv --json " + dir_ + "/v.json");
+    EXPECT_EQ(r.exitCode, 0) << r.output.substr(r.output.size() > 2000 ? r.output.size() - 2000 : 0);
+    EXPECT_NE(r.output.find("refraction validation: 9600 passed, 0 failed"), std::string::npos);
+    EXPECT_GT(fs::file_size(dir_ + "/v.csv"), 100000u);
+    EXPECT_GT(fs::file_size(dir_ + "/v.json"), 100000u);
+}
+
+TEST_F(CliTest, ValidateRefractionRejectsBadOptions) {
+    const test::CommandResult r = test::runSnell("validate refraction --ior -2");
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.output.find("ior"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace snell

@@ -21,8 +21,10 @@ int main(int argc, char** argv) {
     add(snell::cli::addRenderCommand);
     add(snell::cli::addInfoCommand);
     add(snell::cli::addBenchCommand);
+    add(snell::cli::addMergeCommand);
     add(snell::cli::addCompareShadingCommand);
     add(snell::cli::addRasterBenchCommand);
+    add(snell::cli::addValidateCommand);
     try {
         app.parse(argc, argv);
         for (auto& [sub, command] : commands)

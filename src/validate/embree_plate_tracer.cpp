@@ -88,6 +88,21 @@ std::string checkFace(const std::optional<RayHit>& hit, int leftFace, const char
     return {};
 }
 
+// The plate face a ray crosses next, by the exact double planes: the face whose outward
+// normal opposes d when entering, the one along d when leaving. Used when Embree's float32
+// answer contradicts the exact geometry, as it can at 89.999 degrees, where the front face
+// subtends too small an angle for a float triangle test (docs/validation.md).
+std::optional<RayHit> exactPlateFace(const Box& localBox, const Vec3& from, const Vec3& d, bool entering) {
+    const double along = glm::dot(localBox.axes[kPlateAxis], d);
+    if (along == 0.0) return std::nullopt;
+    const bool positiveFace = entering ? along < 0.0 : along > 0.0;
+    const int face = 2 * kPlateAxis + (positiveFace ? 1 : 0);
+    const double planeOffset = localBox.halfExtents[kPlateAxis];
+    const double t = ((positiveFace ? planeOffset : -planeOffset) - glm::dot(localBox.axes[kPlateAxis], from)) / along;
+    if (!(t > 0.0)) return std::nullopt;
+    return RayHit{t, 0, 2 * face, Vec2(0.0)};
+}
+
 TracedPlatePath traceRefined(const PlateScene& ps, const Vec3& origin, const Vec3& d) {
     const Plate& plate = ps.plate;
     const Accel& accel = *ps.accel;
@@ -98,11 +113,13 @@ TracedPlatePath traceRefined(const PlateScene& ps, const Vec3& origin, const Vec
     const Vec3 originLocal = origin - plate.center;
     const double featureSize = 2.0 * ps.halfSide;
 
-    const auto first = accel.intersect(origin, d, std::numeric_limits<double>::infinity());
+    auto first = accel.intersect(origin, d, std::numeric_limits<double>::infinity());
+    const bool entryConsistent = checkFace(first, -1, "entry").empty() &&
+                                 glm::dot(faceNormal(object.box, faceOf(first->primitive)), d) < 0.0;
+    if (!entryConsistent) first = exactPlateFace(local.box, originLocal, d, true);
     if (auto why = checkFace(first, -1, "entry"); !why.empty()) return failed(why);
     const int entryFace = faceOf(first->primitive);
     const Vec3 nFront = faceNormal(object.box, entryFace);  // outward: on the incoming side
-    if (glm::dot(nFront, d) >= 0.0) return failed("entered through the back of a face");
     const double t1 = refineDistance(local, first->primitive, originLocal, d, first->t);
     const Vec3 entryFromOrigin = t1 * d;
     const Vec3 entryLocal = originLocal + entryFromOrigin;
@@ -113,10 +130,16 @@ TracedPlatePath traceRefined(const PlateScene& ps, const Vec3& origin, const Vec
     if (!inside) return failed("total internal reflection at the entry face", true);
 
     const Vec3 o2 = accel.spawnOrigin(entry, nFront, *inside, featureSize);
-    const auto second = accel.intersect(o2, *inside, std::numeric_limits<double>::infinity());
-    if (auto why = checkFace(second, entryFace, "exit"); !why.empty()) return failed(why);
-    // From the exact entry point, not the offset origin Embree started from.
-    const double tApprox = second->t + glm::dot(o2 - entry, *inside);
+    auto second = accel.intersect(o2, *inside, std::numeric_limits<double>::infinity());
+    double tApprox = 0.0;
+    if (checkFace(second, entryFace, "exit").empty()) {
+        // From the exact entry point, not the offset origin Embree started from.
+        tApprox = second->t + glm::dot(o2 - entry, *inside);
+    } else {
+        second = exactPlateFace(local.box, entryLocal, *inside, false);
+        if (auto why = checkFace(second, entryFace, "exit"); !why.empty()) return failed(why);
+        tApprox = second->t;
+    }
     const double t2 = refineDistance(local, second->primitive, entryLocal, *inside, tApprox);
     const Vec3 exitFromEntry = t2 * *inside;
     const Vec3 nBack = faceNormal(object.box, faceOf(second->primitive));  // outward

@@ -16,6 +16,7 @@ using Command = std::function<int()>;
 Command addRenderCommand(CLI::App& app);
 Command addInfoCommand(CLI::App& app);
 Command addBenchCommand(CLI::App& app);
+Command addMergeCommand(CLI::App& app);  // merge_command.cpp: snell merge PART.exr... -o OUT.exr
 Command addCompareShadingCommand(CLI::App& app);
 Command addRasterBenchCommand(CLI::App& app);
 Command addValidateCommand(CLI::App& app);  // validate_command.cpp: snell validate refraction

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     add(snell::cli::addRenderCommand);
     add(snell::cli::addInfoCommand);
     add(snell::cli::addBenchCommand);
+    add(snell::cli::addMergeCommand);
     add(snell::cli::addCompareShadingCommand);
     add(snell::cli::addRasterBenchCommand);
     add(snell::cli::addValidateCommand);

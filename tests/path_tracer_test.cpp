@@ -1,0 +1,163 @@
+// The Monte Carlo path tracer: white furnaces (closed-form 1), rough -> smooth
+// convergence, agreement with the Whitted tracer for smooth glass, no NaN at tiny
+// roughness.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "snell/image/error_metrics.h"
+#include "snell/integrators/progressive.h"
+#include "snell/materials/microfacet.h"
+#include "test_support.h"
+
+namespace snell {
+namespace {
+
+ProgressiveResult renderMc(const Scene& scene, std::uint64_t spp, std::uint64_t seed = 1,
+                           int threads = 2) {
+    const Accel accel(scene);
+    ProgressiveOptions options;
+    options.threads = threads;
+    options.seed = seed;
+    options.maxSpp = spp;
+    options.maxPassSpp = 1 << 20;
+    return renderProgressive(scene, accel, options);
+}
+
+Scene sceneFile(const std::string& name, int width, int height) {
+    Scene scene = loadScene(std::string(SNELL_SOURCE_DIR) + "/scenes/" + name);
+    scene.camera.width = width;
+    scene.camera.height = height;
+    return scene;
+}
+
+// A sphere in a uniform white environment (background radiance 1, no lights).
+std::string furnace(const std::string& material) {
+    return R"({"camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fov": 30, "width": 16, "height": 16},
+               "background": 1.0,
+               "materials": {"m": )" +
+           material + R"(},
+               "objects": [{"type": "sphere", "radius": 1, "material": "m"}]})";
+}
+
+double imageMean(const Image& image) {
+    double sum = 0.0;
+    for (float v : image.pixels) sum += v;
+    return sum / static_cast<double>(image.pixels.size());
+}
+
+TEST(PathTracer, SmoothGlassWhiteFurnaceIsExactlyOne) {
+    // Reflection keeps the weight 1; refraction in and out multiplies 1/eta^2 by eta^2: a
+    // lossless dielectric in a uniform environment returns the environment.
+    const ProgressiveResult r =
+        renderMc(parseScene(furnace(R"({"type": "glass", "ior": 1.5})"), "f.json"), 16);
+    for (float v : r.film.image().pixels) EXPECT_NEAR(v, 1.0, 1e-6);
+    EXPECT_EQ(r.nonFiniteSamples, 0u);
+}
+
+TEST(PathTracer, DiffuseTransmissionWhiteFurnaceIsExactlyOne) {
+    // transmittance + reflectance = 1 per channel: every sample carries weight 1.
+    const ProgressiveResult r = renderMc(
+        parseScene(
+            furnace(
+                R"({"type": "diffuse_transmission", "transmittance": 0.6, "reflectance": 0.4})"),
+            "f.json"),
+        16);
+    for (float v : r.film.image().pixels) EXPECT_NEAR(v, 1.0, 1e-6);
+}
+
+TEST(PathTracer, RoughGlassWhiteFurnaceLosesOnlyMicrofacetEnergy) {
+    // Single-scattering GGX loses energy (NUMERICS.md, docs/bsdfs.md): the image is <= 1
+    // everywhere and darker with roughness. The bounds follow the single-interface
+    // albedos of tests/rough_dielectric_test.cpp (at alpha 0.36 about 0.95 from outside and
+    // 0.8 from inside, and a path crosses at least twice); the sphere covers ~74% of the
+    // image, the rest is background at exactly 1. Measured: 0.996, 0.958, 0.757 (64 spp).
+    double previous = 1.0;
+    const double lowest[] = {0.99, 0.95, 0.70};
+    int index = 0;
+    for (double roughness : {0.1, 0.3, 0.6}) {
+        const ProgressiveResult r =
+            renderMc(parseScene(furnace(R"({"type": "rough_glass", "ior": 1.5, "roughness": )" +
+                                        std::to_string(roughness) + "}"),
+                                "f.json"),
+                     64);
+        const Image image = r.film.image();
+        double maxValue = 0.0;
+        for (float v : image.pixels) maxValue = std::max(maxValue, static_cast<double>(v));
+        const double mean = imageMean(image);
+        EXPECT_LE(maxValue, 1.0 + 1e-6) << "roughness " << roughness;  // sample weights <= 1 (VNDF)
+        EXPECT_LE(mean, previous + 1e-3) << "roughness " << roughness;
+        EXPECT_GT(mean, lowest[index++]) << "roughness " << roughness;
+        std::printf("rough glass furnace: roughness %.1f image mean %.4f\n", roughness, mean);
+        EXPECT_EQ(r.nonFiniteSamples, 0u);
+        previous = mean;
+    }
+}
+
+TEST(PathTracer, TinyRoughnessIsFiniteAndBounded) {
+    // Just above the smooth threshold (alpha = 1.0e-3) the lobes are extremely narrow:
+    // no NaN, no fireflies beyond the furnace value.
+    const double roughness = std::sqrt(kSmoothAlpha) * 1.0001;
+    const ProgressiveResult r =
+        renderMc(parseScene(furnace(R"({"type": "rough_glass", "ior": 1.5, "roughness": )" +
+                                    std::to_string(roughness) + "}"),
+                            "f.json"),
+                 32);
+    EXPECT_EQ(r.nonFiniteSamples, 0u);
+    for (float v : r.film.image().pixels) EXPECT_LE(v, 1.0 + 1e-6);
+}
+
+TEST(PathTracer, IndexMatchedRoughGlassIsInvisible) {
+    // eta = 1: no interface at all, whatever the roughness.
+    Scene scene =
+        parseScene(furnace(R"({"type": "rough_glass", "ior": 1.0, "roughness": 0.5})"), "f.json");
+    for (float v : renderMc(scene, 8).film.image().pixels) EXPECT_NEAR(v, 1.0, 1e-6);
+}
+
+TEST(PathTracer, RoughnessToZeroConvergesToSmoothGlass) {
+    // RMSE of the rough plate against the smooth plate (a 4096-spp reference) falls as
+    // the roughness does; below the smooth threshold the two estimators are the same code
+    // path with the same random numbers, so the images are bitwise equal.
+    Scene smooth = sceneFile("frosted_plate_smooth.json", 40, 40);
+    const Image reference = renderMc(smooth, 1024, 99).film.image();
+    Scene rough = sceneFile("frosted_plate.json", 40, 40);
+    const int glass = rough.objects.back().material;
+    std::vector<double> errors;
+    for (double roughness : {0.3, 0.1, 0.04}) {
+        rough.materials[static_cast<std::size_t>(glass)].roughness = roughness;
+        errors.push_back(compareToReference(renderMc(rough, 256).film.image(), reference).rmse);
+    }
+    // The noise floor: the smooth estimator at 256 spp against the same reference.
+    const double noise = compareToReference(renderMc(smooth, 256).film.image(), reference).rmse;
+    std::printf("rough vs smooth RMSE: r=0.3 %.4g, r=0.1 %.4g, r=0.04 %.4g; smooth noise %.4g\n",
+                errors[0], errors[1], errors[2], noise);
+    EXPECT_GT(errors[0], errors[1]);
+    EXPECT_GT(errors[1], errors[2]);
+    EXPECT_LT(errors[2], 1.5 * noise);  // at r = 0.04 (alpha 1.6e-3) within noise of smooth
+    EXPECT_GT(errors[0], 3.0 * noise);  // and r = 0.3 is visibly different
+
+    rough.materials[static_cast<std::size_t>(glass)].roughness = 0.01;  // alpha 1e-4: smooth
+    const Image tiny = renderMc(rough, 16).film.image();
+    const Image same = renderMc(smooth, 16).film.image();
+    EXPECT_EQ(
+        0, std::memcmp(tiny.pixels.data(), same.pixels.data(), tiny.pixels.size() * sizeof(float)));
+}
+
+TEST(PathTracer, SmoothGlassAgreesWithWhitted) {
+    // Opaque surfaces are shaded as in the Whitted tracer, so for smooth glass both
+    // estimate the same image; the MC one has Fresnel-choice noise on top.
+    Scene scene = sceneFile("frosted_sphere_smooth.json", 40, 40);
+    scene.camera.samplesPerPixel = 64;
+    const Image whitted = test::renderWhittedScene(scene, 2);
+    const ProgressiveResult mc = renderMc(scene, 512);
+    const double mean = imageMean(whitted);
+    EXPECT_NEAR(imageMean(mc.film.image()) / mean, 1.0, 0.01);
+    // RMSE against Whitted is within 3x the MC estimate of its own error (Whitted's
+    // 64 stratified samples add a little antialiasing noise of their own).
+    const ImageErrors e = compareToReference(mc.film.image(), whitted);
+    EXPECT_LT(e.rmse, 3.0 * mc.film.estimateError().rmse) << e;
+}
+
+}  // namespace
+}  // namespace snell

@@ -10,6 +10,8 @@ packages=(
     libcli11-dev nlohmann-json3-dev
     # Debian's OpenImageIO CMake config names /usr/include/opencv4 as an include dir.
     libopencv-core-dev
+    # tools/plot_error.py: error against time, log-log (snell render --log).
+    python3-matplotlib
 )
 
 missing=()

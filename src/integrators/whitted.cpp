@@ -232,9 +232,9 @@ Color WhittedIntegrator::directLight(const SurfaceHit& hit, const Material& mate
         if (!smooth && glm::dot(sample->wi, sideNormal) <= 0.0) continue;
         // Offset toward the shaded side, whichever way the light lies from the flat triangle.
         const Vec3 o = accel_.spawnOrigin(shadowPoint, sideNormal, sideNormal, hit.featureSize);
-        const double distance =
-            light->type == LightType::Distant ? kInfinity : glm::length(light->position - o);
-        const Color T = transmission(o, sample->wi, distance, context);
+        // The distance from the surface point, not the offset origin: they differ by the
+        // spawn offset, far below anything that could stand between them and the light.
+        const Color T = transmission(o, sample->wi, sample->distance, context);
         if (maxComponent(T) <= 0.0) continue;
         L += T * reflectDirect(scene_.model, material, n, wo, sample->wi, sample->incident);
     }

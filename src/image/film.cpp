@@ -1,7 +1,6 @@
 #include "snell/image/film.h"
 
 #include <OpenImageIO/imageio.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -92,24 +91,13 @@ FilmError Film::estimateError() const {
 }
 
 void writeFilm(const std::string& path, const Film& film, const ImageMetadata& metadata) {
-    checkWritableImagePath(path);
-    const std::filesystem::path target(path);
-    std::string ext = target.extension().string();
+    std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return std::tolower(c); });
     if (ext != ".exr")
         throw UserError(SourceLocation{path, "", 0, 0},
                         "a partial render (--sample-range) must be written as .exr: it keeps the "
                         "film statistics");
-    const std::filesystem::path folder = target.parent_path().empty() ? "." : target.parent_path();
-    const std::string temporary =
-        (folder / ("." + target.stem().string() + ".tmp-" + std::to_string(getpid()) + ".exr"))
-            .string();
-
-    OIIO::ImageSpec spec(film.width(), film.height(), kChannelCount, OIIO::TypeDesc::FLOAT);
-    spec.channelnames.assign(std::begin(kChannels), std::end(kChannels));
-    spec.attribute("compression", "zip");
-    for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
     std::vector<float> data(film.pixelCount() * kChannelCount);
     for (std::size_t i = 0; i < film.pixelCount(); ++i) {
         const PixelStats& p = film.pixel(i);
@@ -122,18 +110,8 @@ void writeFilm(const std::string& path, const Film& film, const ImageMetadata& m
         }
         out[9] = static_cast<float>(p.n);  // exact below 2^24 samples per pixel
     }
-    auto fail = [&](const std::string& why) {
-        std::remove(temporary.c_str());
-        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: " + why);
-    };
-    auto out = OIIO::ImageOutput::create(temporary);
-    if (!out) fail(OIIO::geterror());
-    if (!out->open(temporary, spec)) fail(out->geterror());
-    if (!out->write_image(OIIO::TypeDesc::FLOAT, data.data())) fail(out->geterror());
-    if (!out->close()) fail(out->geterror());
-    std::error_code ec;
-    std::filesystem::rename(temporary, target, ec);
-    if (ec) fail(ec.message());
+    writeExrChannels(path, film.width(), film.height(),
+                     std::vector<std::string>(std::begin(kChannels), std::end(kChannels)), data, metadata);
 }
 
 Film readFilm(const std::string& path, ImageMetadata* metadata) {

@@ -51,32 +51,18 @@ void checkWritableImagePath(const std::string& path) {
         throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" + folder.string() + "\" is not writable");
 }
 
-void writeImage(const std::string& path, const Image& image, const ImageMetadata& metadata) {
-    const FileKind kind = kindOf(path);
+namespace {
+
+// Writes `spec` and `data` to a temporary name in the target's folder, then renames it over
+// the target: the rename is atomic, so a failure never leaves a truncated image behind.
+void writeViaTemporary(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
     checkWritableImagePath(path);
     const std::filesystem::path target(path);
-    // Same folder, so the rename is atomic; the extension stays so OIIO picks the format.
     std::string temporaryName = ".";  // built by appending: GCC 12 warns falsely on operator+ chains
     temporaryName += target.stem().string();
     temporaryName += ".tmp-" + std::to_string(getpid());
-    temporaryName += target.extension().string();
+    temporaryName += target.extension().string();  // kept, so OIIO picks the format
     const std::string temporary = (folderOf(path) / temporaryName).string();
-
-    OIIO::ImageSpec spec(image.width, image.height, 3, kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
-    std::vector<unsigned char> encoded;
-    const void* data = image.pixels.data();
-    if (kind == FileKind::Png) {
-        spec.attribute("oiio:ColorSpace", "sRGB");
-        encoded.resize(image.pixels.size());
-        for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-            const double v = std::isfinite(image.pixels[i]) ? srgbEncode(std::max(0.0f, image.pixels[i])) : 0.0;
-            encoded[i] = static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
-        }
-        data = encoded.data();
-    } else {
-        spec.attribute("compression", "zip");
-    }
     auto fail = [&](const std::string& why) {
         std::remove(temporary.c_str());
         throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: " + why);
@@ -84,11 +70,44 @@ void writeImage(const std::string& path, const Image& image, const ImageMetadata
     auto out = OIIO::ImageOutput::create(temporary);
     if (!out) fail(OIIO::geterror());
     if (!out->open(temporary, spec)) fail(out->geterror());
-    if (!out->write_image(kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8, data)) fail(out->geterror());
+    if (!out->write_image(type, data)) fail(out->geterror());
     if (!out->close()) fail(out->geterror());
     std::error_code ec;
     std::filesystem::rename(temporary, target, ec);
     if (ec) fail(ec.message());
+}
+
+}  // namespace
+
+void writeImage(const std::string& path, const Image& image, const ImageMetadata& metadata) {
+    const FileKind kind = kindOf(path);
+    const OIIO::TypeDesc type = kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+    OIIO::ImageSpec spec(image.width, image.height, 3, type);
+    for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
+    if (kind == FileKind::Exr) {
+        spec.attribute("compression", "zip");
+        writeViaTemporary(path, spec, type, image.pixels.data());
+        return;
+    }
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    std::vector<unsigned char> encoded(image.pixels.size());
+    for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+        const double v = std::isfinite(image.pixels[i]) ? srgbEncode(std::max(0.0f, image.pixels[i])) : 0.0;
+        encoded[i] = static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+    }
+    writeViaTemporary(path, spec, type, encoded.data());
+}
+
+void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channelNames,
+                      const std::vector<float>& data, const ImageMetadata& metadata) {
+    if (kindOf(path) != FileKind::Exr)
+        throw UserError(SourceLocation{path, "", 0, 0}, "this image must be written as .exr: it holds more than RGB");
+    SNELL_CHECK(data.size() == static_cast<std::size_t>(width) * height * channelNames.size());
+    OIIO::ImageSpec spec(width, height, static_cast<int>(channelNames.size()), OIIO::TypeDesc::FLOAT);
+    spec.channelnames = channelNames;
+    spec.attribute("compression", "zip");
+    for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
+    writeViaTemporary(path, spec, OIIO::TypeDesc::FLOAT, data.data());
 }
 
 Image readImage(const std::string& path, ImageMetadata* metadata) {

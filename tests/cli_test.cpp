@@ -13,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 class CliTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override { dir_ = test::makeTempDir(); }
     void TearDown() override { fs::remove_all(dir_); }
 
@@ -54,11 +54,13 @@ TEST_F(CliTest, RendersPngAndExr) {
 }
 
 TEST_F(CliTest, MalformedJson) {
-    expectFailure("render " + write("bad.json", "{\"camera\": {\n  \"fov\": 40,,\n}}"), "bad.json:2:13: invalid JSON");
+    expectFailure("render " + write("bad.json", "{\"camera\": {\n  \"fov\": 40,,\n}}"),
+                  "bad.json:2:13: invalid JSON");
 }
 
 TEST_F(CliTest, UnknownKey) {
-    expectFailure("render " + write("key.json", R"({"objcts": []})"), "key.json:1:2: objcts: unknown key \"objcts\"");
+    expectFailure("render " + write("key.json", R"({"objcts": []})"),
+                  "key.json:1:2: objcts: unknown key \"objcts\"");
 }
 
 TEST_F(CliTest, WrongType) {
@@ -67,8 +69,9 @@ TEST_F(CliTest, WrongType) {
 }
 
 TEST_F(CliTest, OutOfRangeValue) {
-    expectFailure("render " + write("range.json", R"({"lights": [{"type": "spot", "cutoff": -5}]})"),
-                  "lights[0].cutoff: expected a number of degrees in (0, 90], got -5");
+    expectFailure(
+        "render " + write("range.json", R"({"lights": [{"type": "spot", "cutoff": -5}]})"),
+        "lights[0].cutoff: expected a number of degrees in (0, 90], got -5");
 }
 
 TEST_F(CliTest, MissingSceneFile) {
@@ -77,10 +80,12 @@ TEST_F(CliTest, MissingSceneFile) {
 
 TEST_F(CliTest, UnwritableOutputPath) {
     const std::string scene = write("tiny.json", kTiny);
-    const test::CommandResult r = test::runSnell("render " + scene + " -o " + dir_ + "/no/such/folder/out.png");
+    const test::CommandResult r =
+        test::runSnell("render " + scene + " -o " + dir_ + "/no/such/folder/out.png");
     EXPECT_NE(r.exitCode, 0);
     EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
-    const test::CommandResult format = test::runSnell("render " + scene + " -o " + dir_ + "/out.bmp");
+    const test::CommandResult format =
+        test::runSnell("render " + scene + " -o " + dir_ + "/out.bmp");
     EXPECT_NE(format.exitCode, 0);
     EXPECT_NE(format.output.find("unknown image format"), std::string::npos) << format.output;
     EXPECT_FALSE(fs::exists(dir_ + "/out.bmp"));
@@ -90,7 +95,9 @@ TEST_F(CliTest, InfoPrintsThePlan) {
     const test::CommandResult r = test::runSnell("info " + write("tiny.json", kTiny));
     EXPECT_EQ(r.exitCode, 0) << r.output;
     EXPECT_NE(r.output.find("[run]  shadow rays"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("[skip] mirror reflection: no material in use has kr > 0"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("[skip] mirror reflection: no material in use has kr > 0"),
+              std::string::npos)
+        << r.output;
 }
 
 // The whole default refraction sweep through the command: three tracers, every enforced
@@ -98,7 +105,8 @@ TEST_F(CliTest, InfoPrintsThePlan) {
 TEST_F(CliTest, ValidateRefractionDefaultSweepPasses) {
     const test::CommandResult r =
         test::runSnell("validate refraction --csv " + dir_ + "/v.csv --json " + dir_ + "/v.json");
-    EXPECT_EQ(r.exitCode, 0) << r.output.substr(r.output.size() > 2000 ? r.output.size() - 2000 : 0);
+    EXPECT_EQ(r.exitCode, 0) << r.output.substr(r.output.size() > 2000 ? r.output.size() - 2000
+                                                                       : 0);
     EXPECT_NE(r.output.find("refraction validation: 9600 passed, 0 failed"), std::string::npos);
     EXPECT_GT(fs::file_size(dir_ + "/v.csv"), 100000u);
     EXPECT_GT(fs::file_size(dir_ + "/v.json"), 100000u);

@@ -16,9 +16,11 @@ TEST(Determinism, SameSeedSameImageWithOneAndTwoThreads) {
     const Image one = test::renderWhittedScene(scene, 1, 7);
     const Image two = test::renderWhittedScene(scene, 2, 7);
     ASSERT_EQ(one.pixels.size(), two.pixels.size());
-    EXPECT_EQ(0, std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)));
+    EXPECT_EQ(0,
+              std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)));
     const Image otherSeed = test::renderWhittedScene(scene, 2, 8);
-    EXPECT_NE(0, std::memcmp(one.pixels.data(), otherSeed.pixels.data(), one.pixels.size() * sizeof(float)));
+    EXPECT_NE(0, std::memcmp(one.pixels.data(), otherSeed.pixels.data(),
+                             one.pixels.size() * sizeof(float)));
 }
 
 }  // namespace

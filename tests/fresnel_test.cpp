@@ -68,7 +68,8 @@ TEST(Fresnel, AccurateLeavingDenseMediaAgainstLongDouble) {
             const double q = (eta - 1.0) * (eta + 1.0);
             const long double g = std::sqrt(static_cast<long double>(c * c + q));
             const long double cl = c, el = eta;
-            const long double rs = (cl - g) / (cl + g), rp = (el * el * cl - g) / (el * el * cl + g);
+            const long double rs = (cl - g) / (cl + g),
+                              rp = (el * el * cl - g) / (el * el * cl + g);
             const long double expected = 0.5L * (rs * rs + rp * rp);
             EXPECT_LE(std::abs(fresnelDielectric(c, eta) - expected), 16.0L * 0x1.0p-53L * expected)
                 << "eta=" << eta << " cos=" << c;

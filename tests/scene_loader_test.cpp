@@ -52,17 +52,21 @@ TEST(SceneLoader, TransformsApplyScaleThenRotationThenTranslation) {
 
 TEST(SceneLoader, SyntaxErrorsGiveLineAndColumn) {
     EXPECT_EQ(errorOf("{\n  \"camera\": {\"fov\": 40,}\n}"),
-              "scene.json:2:24: invalid JSON: syntax error while parsing object key - unexpected '}'; expected string literal");
+              "scene.json:2:24: invalid JSON: syntax error while parsing object key - unexpected "
+              "'}'; expected string literal");
 }
 
 TEST(SceneLoader, OutOfRangeValuesNameThePathAndPosition) {
-    EXPECT_EQ(errorOf("{\"lights\": [{\"type\": \"point\"}, {\"type\": \"ambient\"},\n {\"type\": \"spot\", \"cutoff\": -5}]}"),
+    EXPECT_EQ(errorOf("{\"lights\": [{\"type\": \"point\"}, {\"type\": \"ambient\"},\n {\"type\": "
+                      "\"spot\", \"cutoff\": -5}]}"),
               "scene.json:2:29: lights[2].cutoff: expected a number of degrees in (0, 90], got -5");
 }
 
 TEST(SceneLoader, UnknownKeysAreErrorsListingTheKnownOnes) {
     const std::string message = errorOf(R"({"camera": {"fvo": 40}})");
-    EXPECT_NE(message.find("scene.json:1:13: camera.fvo: unknown key \"fvo\" (known: "), std::string::npos) << message;
+    EXPECT_NE(message.find("scene.json:1:13: camera.fvo: unknown key \"fvo\" (known: "),
+              std::string::npos)
+        << message;
     EXPECT_NE(message.find("fov"), std::string::npos);
 }
 
@@ -76,7 +80,8 @@ TEST(SceneLoader, WrongTypesAreErrors) {
 TEST(SceneLoader, UnknownMaterialNamesTheKnownOnes) {
     EXPECT_EQ(errorOf(R"({"materials": {"glass": {"type": "glass"}, "floor": {}},
                          "objects": [{"type": "sphere", "material": "glas"}]})"),
-              "scene.json:2:69: objects[0].material: unknown material \"glas\" (known: default, floor, glass)");
+              "scene.json:2:69: objects[0].material: unknown material \"glas\" (known: default, "
+              "floor, glass)");
 }
 
 TEST(SceneLoader, MissingFileIsAUserError) {
@@ -96,8 +101,10 @@ TEST(SceneLoader, InlineMeshesAndGeneratedSpheres) {
     EXPECT_EQ(scene.objects[0].mesh.triangles.size(), 2u);
     // A UV sphere: 2 triangles per quad except one per quad in the polar rings.
     EXPECT_EQ(scene.objects[1].mesh.triangles.size(), 2u * 10 * 20 - 2 * 20);
-    EXPECT_EQ(errorOf(R"({"objects": [{"type": "mesh", "positions": [[0,0,0],[1,0,0],[0,1,0]], "indices": [0,1,7]}]})"),
-              "scene.json:1:87: objects[0].indices[2]: expected a vertex index in [0, 2], got 7");
+    EXPECT_EQ(
+        errorOf(
+            R"({"objects": [{"type": "mesh", "positions": [[0,0,0],[1,0,0],[0,1,0]], "indices": [0,1,7]}]})"),
+        "scene.json:1:87: objects[0].indices[2]: expected a vertex index in [0, 2], got 7");
 }
 
 TEST(SceneLoader, DefaultSceneHasTheFourLightTypesAndAMirror) {

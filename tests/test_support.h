@@ -27,7 +27,9 @@ inline Image renderWhittedScene(const Scene& scene, int threads = 0, std::uint64
     return renderWhitted(scene, accel, plan, options).image;
 }
 
-inline Image renderWhittedText(const std::string& json) { return renderWhittedScene(parseScene(json, "test.json")); }
+inline Image renderWhittedText(const std::string& json) {
+    return renderWhittedScene(parseScene(json, "test.json"));
+}
 
 // The world point seen through the centre of pixel (x, y), on the plane y = planeY.
 inline Vec3 pointOnPlaneY(const Scene& scene, int x, int y, double planeY) {

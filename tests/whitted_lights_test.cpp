@@ -16,11 +16,17 @@ using nlohmann::json;
 
 // A camera 4 m above a floor (y = 0), looking straight down; 33 x 33 pixels so the
 // centre pixel (16, 16) sees the world origin exactly.
-std::string floorScene(const json& material, const json& lights, const json& extraObjects = json::array(),
+std::string floorScene(const json& material, const json& lights,
+                       const json& extraObjects = json::array(),
                        const std::string& model = "lecture") {
     json scene = {
-        {"camera", {{"position", {0, 4, 0}}, {"target", {0, 0, 0}}, {"up", {0, 0, -1}}, {"fov", 60},
-                    {"width", 33}, {"height", 33}}},
+        {"camera",
+         {{"position", {0, 4, 0}},
+          {"target", {0, 0, 0}},
+          {"up", {0, 0, -1}},
+          {"fov", 60},
+          {"width", 33},
+          {"height", 33}}},
         {"reflection_model", model},
         {"materials", {{"m", material}, {"blocker", {{"kd", 0.5}}}}},
         {"objects", json::array({{{"type", "quad"}, {"size", {40, 40}}, {"material", "m"}}})},
@@ -29,12 +35,18 @@ std::string floorScene(const json& material, const json& lights, const json& ext
     return scene.dump();
 }
 
-json pointLight(const Vec3& p, double intensity, const std::string& attenuation = "inverse_square", double k = 1.0) {
-    return {{"type", "point"}, {"position", {p.x, p.y, p.z}}, {"intensity", intensity},
-            {"attenuation", attenuation}, {"k", k}};
+json pointLight(const Vec3& p, double intensity, const std::string& attenuation = "inverse_square",
+                double k = 1.0) {
+    return {{"type", "point"},
+            {"position", {p.x, p.y, p.z}},
+            {"intensity", intensity},
+            {"attenuation", attenuation},
+            {"k", k}};
 }
 
-double relativeError(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+double relativeError(double a, double b) {
+    return std::abs(a - b) / std::max(std::abs(b), 1e-300);
+}
 
 // Lambert's cosine law through the lecture's diffuse term: the centre pixel equals
 // Ka Ia + I Kd cos(theta) att exactly (float32 film: 1e-4 relative, as the issue asks).
@@ -44,13 +56,14 @@ TEST(WhittedLights, LambertCosineLawLectureFormula) {
     for (double thetaDeg : {0.0, 25.0, 50.0, 70.0, 85.0}) {
         const double theta = radians(thetaDeg);
         const Vec3 light(distance * std::sin(theta), distance * std::cos(theta), 0.0);
-        const std::string scene =
-            floorScene({{"ka", {ka.r, ka.g, ka.b}}, {"kd", {kd.r, kd.g, kd.b}}},
-                       {{{"type", "ambient"}, {"intensity", ia}}, pointLight(light, intensity, "lecture", k)});
+        const std::string scene = floorScene(
+            {{"ka", {ka.r, ka.g, ka.b}}, {"kd", {kd.r, kd.g, kd.b}}},
+            {{{"type", "ambient"}, {"intensity", ia}}, pointLight(light, intensity, "lecture", k)});
         const Color expected = ka * ia + intensity * kd * std::cos(theta) / (distance + k);
         const Color got = test::renderWhittedText(scene).at(16, 16);
         for (int c = 0; c < 3; ++c)
-            EXPECT_LT(relativeError(got[c], expected[c]), 1e-4) << thetaDeg << " deg, channel " << c;
+            EXPECT_LT(relativeError(got[c], expected[c]), 1e-4)
+                << thetaDeg << " deg, channel " << c;
     }
 }
 
@@ -59,11 +72,15 @@ TEST(WhittedLights, LambertCosineLawLectureFormula) {
 TEST(WhittedLights, AttenuationRatiosAtTwoDistances) {
     const double h1 = 1.5, h2 = 3.5, k = 2.0;
     auto centre = [&](double h, const char* attenuation) {
-        const std::string scene = floorScene({{"ka", 0}, {"kd", 0.5}}, json::array({pointLight({0, h, 0}, 3.0, attenuation, k)}));
+        const std::string scene = floorScene(
+            {{"ka", 0}, {"kd", 0.5}}, json::array({pointLight({0, h, 0}, 3.0, attenuation, k)}));
         return test::renderWhittedText(scene).at(16, 16).g;
     };
-    EXPECT_LT(relativeError(centre(h1, "inverse_square") / centre(h2, "inverse_square"), (h2 / h1) * (h2 / h1)), 1e-4);
-    EXPECT_LT(relativeError(centre(h1, "lecture") / centre(h2, "lecture"), (h2 + k) / (h1 + k)), 1e-4);
+    EXPECT_LT(relativeError(centre(h1, "inverse_square") / centre(h2, "inverse_square"),
+                            (h2 / h1) * (h2 / h1)),
+              1e-4);
+    EXPECT_LT(relativeError(centre(h1, "lecture") / centre(h2, "lecture"), (h2 + k) / (h1 + k)),
+              1e-4);
     EXPECT_LT(relativeError(centre(h1, "none") / centre(h2, "none"), 1.0), 1e-6);
 }
 
@@ -72,8 +89,9 @@ TEST(WhittedLights, AttenuationRatiosAtTwoDistances) {
 TEST(WhittedLights, PhongHighlightPeakAndOffPeakValue) {
     const double ks = 0.8, n = 40.0, intensity = 1.0;
     const Vec3 light(1.2, 2.0, -0.6);
-    const Scene scene = parseScene(
-        floorScene({{"ka", 0}, {"kd", 0}, {"ks", ks}, {"n", n}}, json::array({pointLight(light, intensity, "none")})), "test.json");
+    const Scene scene = parseScene(floorScene({{"ka", 0}, {"kd", 0}, {"ks", ks}, {"n", n}},
+                                              json::array({pointLight(light, intensity, "none")})),
+                                   "test.json");
     const Image image = test::renderWhittedScene(scene);
     // The specular peak: the point of the floor on the line from the camera to the
     // light's mirror image below the floor.
@@ -85,7 +103,8 @@ TEST(WhittedLights, PhongHighlightPeakAndOffPeakValue) {
             if (image.at(x, y).r > image.at(bestX, bestY).r) bestX = x, bestY = y;
     const Vec3 brightest = test::pointOnPlaneY(scene, bestX, bestY, 0.0);
     const double pixelSize = 2.0 * eye.y * std::tan(radians(30.0)) / image.width;
-    EXPECT_LT(glm::length(brightest - peak), pixelSize) << "peak " << peak << " brightest " << brightest;
+    EXPECT_LT(glm::length(brightest - peak), pixelSize)
+        << "peak " << peak << " brightest " << brightest;
 
     // Off-peak pixels on the flank of the highlight, where the value is well above
     // float32's denormal range.
@@ -107,10 +126,12 @@ TEST(WhittedLights, PhongHighlightPeakAndOffPeakValue) {
 TEST(WhittedLights, SpotConeBothFalloffRules) {
     const double h = 2.0, intensity = 5.0, p = 6.0, cutoff = 30.0, inner = 10.0, kd = 0.5;
     for (const std::string rule : {"lecture", "gltf"}) {
-        const json spot = {{"type", "spot"},   {"position", {0, h, 0}}, {"direction", {0, -1, 0}},
-                           {"intensity", intensity}, {"cutoff", cutoff}, {"exponent", p},
-                           {"falloff", rule},  {"inner_cone", inner},  {"attenuation", "none"}};
-        const Scene scene = parseScene(floorScene({{"ka", 0}, {"kd", kd}}, json::array({spot})), "test.json");
+        const json spot = {
+            {"type", "spot"},         {"position", {0, h, 0}}, {"direction", {0, -1, 0}},
+            {"intensity", intensity}, {"cutoff", cutoff},      {"exponent", p},
+            {"falloff", rule},        {"inner_cone", inner},   {"attenuation", "none"}};
+        const Scene scene =
+            parseScene(floorScene({{"ka", 0}, {"kd", kd}}, json::array({spot})), "test.json");
         const Image image = test::renderWhittedScene(scene);
         int inside = 0, outside = 0;
         for (int x = 16; x < 33; ++x) {
@@ -121,15 +142,18 @@ TEST(WhittedLights, SpotConeBothFalloffRules) {
                 if (rule == "lecture") {
                     cone = std::pow(cosTheta, p);
                 } else {  // KHR_lights_punctual, "Inner and Outer Cone Angles"
-                    const double scale = 1.0 / (std::cos(radians(inner)) - std::cos(radians(cutoff)));
-                    const double t = std::clamp((cosTheta - std::cos(radians(cutoff))) * scale, 0.0, 1.0);
+                    const double scale =
+                        1.0 / (std::cos(radians(inner)) - std::cos(radians(cutoff)));
+                    const double t =
+                        std::clamp((cosTheta - std::cos(radians(cutoff))) * scale, 0.0, 1.0);
                     cone = t * t;
                 }
             }
             const double got = image.at(x, 16).r;
             if (cone > 0.0) {
                 ++inside;
-                EXPECT_LT(relativeError(got, kd * intensity * cone * cosTheta), 1e-4) << rule << " x=" << x;
+                EXPECT_LT(relativeError(got, kd * intensity * cone * cosTheta), 1e-4)
+                    << rule << " x=" << x;
             } else {
                 ++outside;
                 EXPECT_EQ(got, 0.0) << rule << " x=" << x;
@@ -144,10 +168,15 @@ TEST(WhittedLights, SpotConeBothFalloffRules) {
 // of a box 1.5 m closer to the light receive the same Kd E cos(theta).
 TEST(WhittedLights, DistantLightSameIrradianceAtAnyDistance) {
     const Vec3 direction(0.3, -1, 0.2);
-    const std::string scene = floorScene(
-        {{"ka", 0}, {"kd", 0.5}},
-        json::array({{{"type", "distant"}, {"direction", {direction.x, direction.y, direction.z}}, {"irradiance", 2}}}),
-        json::array({{{"type", "box"}, {"size", {1.5, 3, 1.5}}, {"material", "m"}, {"transform", {{"translate", {1.6, 0, 1.6}}}}}}));
+    const std::string scene =
+        floorScene({{"ka", 0}, {"kd", 0.5}},
+                   json::array({{{"type", "distant"},
+                                 {"direction", {direction.x, direction.y, direction.z}},
+                                 {"irradiance", 2}}}),
+                   json::array({{{"type", "box"},
+                                 {"size", {1.5, 3, 1.5}},
+                                 {"material", "m"},
+                                 {"transform", {{"translate", {1.6, 0, 1.6}}}}}}));
     const Image image = test::renderWhittedText(scene);
     const double expected = 0.5 * 2.0 / glm::length(direction);
     EXPECT_LT(relativeError(image.at(16, 16).r, expected), 1e-4);  // floor at the origin
@@ -165,18 +194,24 @@ int shadowWidth(const Image& image, int y, double threshold) {
 // light casts a shadow of the same width at every row; a point light's converges
 // (the central projection of two parallel lines not parallel to the floor meets).
 TEST(WhittedLights, DistantShadowHasParallelEdges) {
-    const json bar = {{"type", "box"}, {"size", {0.4, 0.4, 6}}, {"material", "blocker"},
+    const json bar = {{"type", "box"},
+                      {"size", {0.4, 0.4, 6}},
+                      {"material", "blocker"},
                       {"transform", {{"rotate", {15, 0, 0}}, {"translate", {0, 1.5, 0}}}}};
     auto render = [&](const json& light) {
-        Scene scene = parseScene(floorScene({{"ka", 0}, {"kd", 0.5}}, json::array({light}), json::array({bar})), "test.json");
+        Scene scene = parseScene(
+            floorScene({{"ka", 0}, {"kd", 0.5}}, json::array({light}), json::array({bar})),
+            "test.json");
         scene.camera.width = scene.camera.height = 129;
         return test::renderWhittedScene(scene);
     };
     // Rows 30 and 98 look at the floor near the two ends of the bar; the light is slanted
     // enough that the bar never hides its own shadow from the camera.
-    const Image distant = render({{"type", "distant"}, {"direction", {1.0, -1, -0.4}}, {"irradiance", 1}});
+    const Image distant =
+        render({{"type", "distant"}, {"direction", {1.0, -1, -0.4}}, {"irradiance", 1}});
     const double lit = 0.5 / glm::length(Vec3(1.0, -1, -0.4));
-    const int top = shadowWidth(distant, 30, 0.5 * lit), bottom = shadowWidth(distant, 98, 0.5 * lit);
+    const int top = shadowWidth(distant, 30, 0.5 * lit),
+              bottom = shadowWidth(distant, 98, 0.5 * lit);
     EXPECT_GT(top, 5);
     EXPECT_LE(std::abs(top - bottom), 1) << top << " vs " << bottom;
 
@@ -190,10 +225,13 @@ TEST(WhittedLights, ShadowOfOneLightKeepsTheOthers) {
     const double ia = 0.25, i1 = 3.0, i2 = 2.0, radius = 0.3;
     const Vec3 l1(0.8, 3, 0), l2(-2, 2, 0), centre(0.4, 1.5, 0);
     const Scene scene = parseScene(
-        floorScene({{"ka", 0.2}, {"kd", 0.6}},
-                   {{{"type", "ambient"}, {"intensity", ia}}, pointLight(l1, i1), pointLight(l2, i2)},
-                   json::array({{{"type", "sphere"}, {"center", {centre.x, centre.y, centre.z}}, {"radius", radius},
-                                 {"material", "blocker"}}})),
+        floorScene(
+            {{"ka", 0.2}, {"kd", 0.6}},
+            {{{"type", "ambient"}, {"intensity", ia}}, pointLight(l1, i1), pointLight(l2, i2)},
+            json::array({{{"type", "sphere"},
+                          {"center", {centre.x, centre.y, centre.z}},
+                          {"radius", radius},
+                          {"material", "blocker"}}})),
         "test.json");
     const Image image = test::renderWhittedScene(scene);
     // Closest approach of the segment from -> to to the sphere centre, minus the radius.
@@ -207,7 +245,8 @@ TEST(WhittedLights, ShadowOfOneLightKeepsTheOthers) {
         for (int x = 0; x < 33; ++x) {
             const Vec3 p = test::pointOnPlaneY(scene, x, y, 0.0);
             // Clearly seen by the camera and by light 2, clearly hidden from light 1.
-            if (clearance(scene.camera.position, p) < 0.05 || clearance(p, l2) < 0.05 || clearance(p, l1) > -0.05)
+            if (clearance(scene.camera.position, p) < 0.05 || clearance(p, l2) < 0.05 ||
+                clearance(p, l1) > -0.05)
                 continue;
             const Vec3 toL2 = l2 - p;
             const double r2 = glm::length(toL2);
@@ -222,10 +261,11 @@ TEST(WhittedLights, ShadowOfOneLightKeepsTheOthers) {
 // The physical model: a Lambertian pixel equals rho/pi * I cos(theta) / r^2.
 TEST(WhittedLights, PhysicalLambertianIsRhoOverPi) {
     const double rho = 0.7, intensity = 5.0, distance = 2.5, theta = radians(35.0);
-    const std::string scene =
-        floorScene({{"ka", 0}, {"kd", rho}},
-                   json::array({pointLight({distance * std::sin(theta), distance * std::cos(theta), 0}, intensity)}), json::array(),
-                   "physical");
+    const std::string scene = floorScene(
+        {{"ka", 0}, {"kd", rho}},
+        json::array(
+            {pointLight({distance * std::sin(theta), distance * std::cos(theta), 0}, intensity)}),
+        json::array(), "physical");
     const double expected = rho / kPi * intensity * std::cos(theta) / (distance * distance);
     EXPECT_LT(relativeError(test::renderWhittedText(scene).at(16, 16).r, expected), 1e-4);
 }

@@ -15,8 +15,9 @@ namespace {
 
 void reportEmbreeError(void*, RTCError code, const char* message) {
     // Embree errors are bugs in how snell drives it, not user errors.
-    checkFailed("Embree call succeeded", __FILE__, __LINE__,
-                "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : ""));
+    checkFailed(
+        "Embree call succeeded", __FILE__, __LINE__,
+        "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : ""));
 }
 
 // Bounds of everything in the scene, to centre the float frame on it.
@@ -60,7 +61,8 @@ void ignoreObjectsFilter(const RTCFilterFunctionNArguments* args) {
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         const auto geomID = static_cast<int>(RTCHitN_geomID(args->hit, args->N, i));
-        if (std::find(context->ignore.begin(), context->ignore.end(), geomID) != context->ignore.end())
+        if (std::find(context->ignore.begin(), context->ignore.end(), geomID) !=
+            context->ignore.end())
             args->valid[i] = 0;
     }
 }
@@ -86,8 +88,9 @@ struct Accel::Impl {
         rh.ray.dir_y = static_cast<float>(d.y);
         rh.ray.dir_z = static_cast<float>(d.z);
         rh.ray.time = 0.0f;
-        rh.ray.tfar = tMax < std::numeric_limits<float>::max() ? static_cast<float>(tMax)
-                                                               : std::numeric_limits<float>::infinity();
+        rh.ray.tfar = tMax < std::numeric_limits<float>::max()
+                          ? static_cast<float>(tMax)
+                          : std::numeric_limits<float>::infinity();
         rh.ray.mask = 0xFFFFFFFFu;
         rh.ray.id = 0;
         rh.ray.flags = 0;
@@ -112,22 +115,25 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
 
     auto addTriangles = [&](const Mesh& mesh, unsigned id) {
         RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+        auto* vertices = static_cast<float*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                    3 * sizeof(float), mesh.positions.size()));
         for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
             const Vec3 p = mesh.positions[i] - frameOrigin_;
             vertices[3 * i + 0] = static_cast<float>(p.x);
             vertices[3 * i + 1] = static_cast<float>(p.y);
             vertices[3 * i + 2] = static_cast<float>(p.z);
         }
-        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+        auto* indices = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), mesh.triangles.size()));
         std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(unsigned));
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(impl_->scene, geom, id);
         rtcReleaseGeometry(geom);  // the scene holds its own reference
         stats_.triangles += mesh.triangles.size();
-        stats_.geometryBytes += mesh.positions.size() * 3 * sizeof(float) + mesh.triangles.size() * 3 * sizeof(unsigned);
+        stats_.geometryBytes += mesh.positions.size() * 3 * sizeof(float) +
+                                mesh.triangles.size() * 3 * sizeof(unsigned);
     };
 
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -150,18 +156,26 @@ Accel::Accel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
                 stats_.geometryBytes += 4 * sizeof(float);
                 break;
             }
-            case ShapeType::Box: addTriangles(tessellateBox(o.box), id); break;
-            case ShapeType::Quad: addTriangles(tessellateQuad(o.quad), id); break;
-            case ShapeType::Mesh: addTriangles(o.mesh, id); break;
+            case ShapeType::Box:
+                addTriangles(tessellateBox(o.box), id);
+                break;
+            case ShapeType::Quad:
+                addTriangles(tessellateQuad(o.quad), id);
+                break;
+            case ShapeType::Mesh:
+                addTriangles(o.mesh, id);
+                break;
         }
     }
     rtcCommitScene(impl_->scene);
-    stats_.buildSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    stats_.buildSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 Accel::~Accel() = default;
 
-std::optional<RayHit> Accel::intersect(const Vec3& origin, const Vec3& direction, double tMax) const {
+std::optional<RayHit> Accel::intersect(const Vec3& origin, const Vec3& direction,
+                                       double tMax) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh = impl_->makeRay(origin - frameOrigin_, direction, tMax);
@@ -209,10 +223,12 @@ Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& 
                         double featureSize) const {
     const Vec3 local = p - frameOrigin_;
     const double offset = spawnOffset(p, featureSize);
-    const Vec3 side = glm::dot(geometricNormal, direction) >= 0.0 ? geometricNormal : -geometricNormal;
+    const Vec3 side =
+        glm::dot(geometricNormal, direction) >= 0.0 ? geometricNormal : -geometricNormal;
     const Vec3 moved = local + offset * side;
     // Round to float here, so the double origin and the float origin Embree sees agree.
-    const Vec3 asFloat(static_cast<float>(moved.x), static_cast<float>(moved.y), static_cast<float>(moved.z));
+    const Vec3 asFloat(static_cast<float>(moved.x), static_cast<float>(moved.y),
+                       static_cast<float>(moved.z));
     return asFloat + frameOrigin_;
 }
 

@@ -38,22 +38,25 @@ Vec3 boxFaceNormal(const Box& box, int face) {
 double refineDistance(const Object& object, int primitive, const Vec3& origin, const Vec3& dir,
                       double tApprox) {
     switch (object.shape) {
-        case ShapeType::Sphere: return sphereDistance(object.sphere, origin, dir, tApprox);
+        case ShapeType::Sphere:
+            return sphereDistance(object.sphere, origin, dir, tApprox);
         case ShapeType::Box: {
             const int face = primitive / 2;
             const Vec3 n = boxFaceNormal(object.box, face);
             // Relative to the box centre, so a box far from the origin keeps its digits.
             const double denom = glm::dot(n, dir);
             if (denom == 0.0) return tApprox;
-            return (object.box.halfExtents[face / 2] - glm::dot(n, origin - object.box.center)) / denom;
+            return (object.box.halfExtents[face / 2] - glm::dot(n, origin - object.box.center)) /
+                   denom;
         }
         case ShapeType::Quad:
-            return planeDistance(glm::cross(object.quad.edgeU, object.quad.edgeV), object.quad.corner,
-                                 origin, dir, tApprox);
+            return planeDistance(glm::cross(object.quad.edgeU, object.quad.edgeV),
+                                 object.quad.corner, origin, dir, tApprox);
         case ShapeType::Mesh: {
             const glm::uvec3 tri = object.mesh.triangles[static_cast<std::size_t>(primitive)];
             const Vec3& v0 = object.mesh.positions[tri.x];
-            const Vec3 n = glm::cross(object.mesh.positions[tri.y] - v0, object.mesh.positions[tri.z] - v0);
+            const Vec3 n =
+                glm::cross(object.mesh.positions[tri.y] - v0, object.mesh.positions[tri.z] - v0);
             return planeDistance(n, v0, origin, dir, tApprox);
         }
     }
@@ -117,7 +120,8 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
             const double b2 = glm::dot(glm::cross(e1, local), n) * invArea2;
             const double b0 = 1.0 - b1 - b2;
             if (!m.normals.empty()) {
-                const Vec3 ns = b0 * m.normals[tri.x] + b1 * m.normals[tri.y] + b2 * m.normals[tri.z];
+                const Vec3 ns =
+                    b0 * m.normals[tri.x] + b1 * m.normals[tri.y] + b2 * m.normals[tri.z];
                 s.ns = glm::length(ns) > 0.0 ? glm::normalize(ns) : s.ng;
                 if (glm::dot(s.ns, s.ng) < 0.0) s.ns = -s.ns;
                 // Hanika's tangent-plane point: relative to the hit (not absolute), so
@@ -125,14 +129,17 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
                 auto lift = [&](const Vec3& v, const Vec3& vn) {
                     return -glm::dot(s.p - v, vn) * vn;  // from p to its tangent-plane projection
                 };
-                const Vec3 lifted = b0 * lift(v0, m.normals[tri.x]) + b1 * lift(v1, m.normals[tri.y]) +
+                const Vec3 lifted = b0 * lift(v0, m.normals[tri.x]) +
+                                    b1 * lift(v1, m.normals[tri.y]) +
                                     b2 * lift(v2, m.normals[tri.z]);
                 s.pSmooth = s.p + lifted;
             } else {
                 s.ns = s.ng;
             }
-            if (!m.uvs.empty()) s.uv = b0 * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
-            else s.uv = {b1, b2};
+            if (!m.uvs.empty())
+                s.uv = b0 * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
+            else
+                s.uv = {b1, b2};
             s.featureSize = std::max({glm::length(e1), glm::length(e2), glm::length(v2 - v1)});
             break;
         }

@@ -25,7 +25,8 @@ Mat4 PinholeCamera::viewFromWorld() const {
         m[i][1] = up[i];
         m[i][2] = -forward[i];
     }
-    m[3] = Vec4(-glm::dot(right, position), -glm::dot(up, position), glm::dot(forward, position), 1.0);
+    m[3] =
+        Vec4(-glm::dot(right, position), -glm::dot(up, position), glm::dot(forward, position), 1.0);
     return m;
 }
 

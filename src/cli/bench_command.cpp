@@ -30,10 +30,12 @@ double timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::ta
     const auto start = std::chrono::steady_clock::now();
     constexpr std::size_t kChunk = 4096;
     arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, (rays.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
-            const std::size_t first = chunk * kChunk;
-            accel.traceRaw(std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)));
-        });
+        tbb::parallel_for(
+            std::size_t{0}, (rays.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
+                const std::size_t first = chunk * kChunk;
+                accel.traceRaw(
+                    std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)));
+            });
     });
     return seconds(start);
 }
@@ -46,9 +48,10 @@ int runBench(const BenchArgs& args) {
     const Plan plan = makePlan(scene);
     const Accel accel(scene);
     tbb::task_arena arena(args.threads > 0 ? args.threads : tbb::task_arena::automatic);
-    std::printf("scene %s at %dx%d, %d spp, %d threads; BVH build %.3f s over %zu triangles, %zu spheres\n",
-                scene.source.c_str(), args.width, args.height, args.spp, arena.max_concurrency(),
-                accel.stats().buildSeconds, accel.stats().triangles, accel.stats().spheres);
+    std::printf(
+        "scene %s at %dx%d, %d spp, %d threads; BVH build %.3f s over %zu triangles, %zu spheres\n",
+        scene.source.c_str(), args.width, args.height, args.spp, arena.max_concurrency(),
+        accel.stats().buildSeconds, accel.stats().triangles, accel.stats().spheres);
 
     RenderOptions options;
     options.threads = args.threads;
@@ -84,11 +87,14 @@ int runBench(const BenchArgs& args) {
     for (int k = 0; k < kRayKinds; ++k) {
         const std::uint64_t n = timed.counts.byKind[static_cast<std::size_t>(k)];
         if (n == 0) continue;
-        const double share = totalTicks ? static_cast<double>(timed.ticksByKind[static_cast<std::size_t>(k)]) / totalTicks : 0.0;
+        const double share =
+            totalTicks
+                ? static_cast<double>(timed.ticksByKind[static_cast<std::size_t>(k)]) / totalTicks
+                : 0.0;
         const double pipelineRate = n / (pipelineSeconds * share) * 1e-6;
         const double rawRate = n / bestRaw(byKind[static_cast<std::size_t>(k)]) * 1e-6;
-        std::printf("%-12s %12llu %16.2f %16.2f\n", kRayKindNames[k], static_cast<unsigned long long>(n), pipelineRate,
-                    rawRate);
+        std::printf("%-12s %12llu %16.2f %16.2f\n", kRayKindNames[k],
+                    static_cast<unsigned long long>(n), pipelineRate, rawRate);
     }
     std::printf("%-12s %12llu %16.2f %16.2f\n", "all", static_cast<unsigned long long>(total),
                 total / pipelineSeconds * 1e-6, all.size() / rawSeconds * 1e-6);
@@ -97,8 +103,11 @@ int runBench(const BenchArgs& args) {
     getrusage(RUSAGE_SELF, &usage);
     const double peakBytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
     const std::size_t primitives = accel.stats().triangles + accel.stats().spheres;
-    std::printf("peak memory %.1f MB (%.0f bytes per primitive, recorded rays included); Embree geometry buffers %.1f MB\n",
-                peakBytes * 1e-6, primitives ? peakBytes / primitives : 0.0, accel.stats().geometryBytes * 1e-6);
+    std::printf(
+        "peak memory %.1f MB (%.0f bytes per primitive, recorded rays included); Embree geometry "
+        "buffers %.1f MB\n",
+        peakBytes * 1e-6, primitives ? peakBytes / primitives : 0.0,
+        accel.stats().geometryBytes * 1e-6);
     std::printf("pipeline/raw ratio: %.3f\n", rawSeconds / pipelineSeconds);
     return 0;
 }
@@ -107,15 +116,25 @@ int runBench(const BenchArgs& args) {
 
 Command addBenchCommand(CLI::App& app) {
     auto args = std::make_shared<BenchArgs>();
-    CLI::App* sub = app.add_subcommand(
-        "bench", "Trace the same rays through the full pipeline and through raw Embree; print Mrays/s by ray kind");
-    sub->add_option("scene", args->scene, "Scene file (snell JSON); omit for the built-in default scene");
-    sub->add_option("--width", args->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
-    sub->add_option("--height", args->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(1, 16384));
-    sub->add_option("--spp", args->spp, "Samples per pixel")->capture_default_str()->check(CLI::Range(1, 1 << 16));
-    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+    CLI::App* sub = app.add_subcommand("bench",
+                                       "Trace the same rays through the full pipeline and through "
+                                       "raw Embree; print Mrays/s by ray kind");
+    sub->add_option("scene", args->scene,
+                    "Scene file (snell JSON); omit for the built-in default scene");
+    sub->add_option("--width", args->width, "Image width in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--height", args->height, "Image height in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--spp", args->spp, "Samples per pixel")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1 << 16));
+    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
     sub->add_option("--repeats", args->repeats, "Runs of each measurement; the best is reported")
-        ->capture_default_str()->check(CLI::Range(1, 100));
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100));
     return [args] { return runBench(*args); };
 }
 

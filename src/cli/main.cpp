@@ -8,8 +8,10 @@
 #include "snell/core/error.h"
 
 int main(int argc, char** argv) {
-    CLI::App app{"snell: a Whitted ray tracer, rasterizer and physics validator for refraction and shading.\n"
-                 "Scenes are snell JSON (docs/scene-format.md). Run `snell render` for the built-in scene."};
+    CLI::App app{
+        "snell: a Whitted ray tracer, rasterizer and physics validator for refraction and "
+        "shading.\n"
+        "Scenes are snell JSON (docs/scene-format.md). Run `snell render` for the built-in scene."};
     app.require_subcommand(1);
     app.set_version_flag("--version", "snell 0.1.0");
     std::map<CLI::App*, snell::cli::Command> commands;

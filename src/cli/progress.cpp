@@ -4,12 +4,16 @@
 
 namespace snell::cli {
 
-ProgressBar::ProgressBar(std::string label) : label_(std::move(label)), start_(std::chrono::steady_clock::now()) {}
+ProgressBar::ProgressBar(std::string label)
+    : label_(std::move(label)), start_(std::chrono::steady_clock::now()) {}
 
-ProgressBar::~ProgressBar() { finish(); }
+ProgressBar::~ProgressBar() {
+    finish();
+}
 
 void ProgressBar::update(double fraction) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (elapsed < 1.0) return;
     const int percent = static_cast<int>(fraction * 100.0);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -21,7 +25,8 @@ void ProgressBar::update(double fraction) {
     const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     std::fprintf(stderr, "\r%s [%s%s] %3d%%  %.1fs elapsed, %.1fs left ", label_.c_str(),
                  std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), percent, elapsed, eta);
+                 std::string(static_cast<std::size_t>(kWidth - filled), '.').c_str(), percent,
+                 elapsed, eta);
     std::fflush(stderr);
 }
 

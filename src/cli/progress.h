@@ -8,14 +8,14 @@
 namespace snell::cli {
 
 class ProgressBar {
-public:
+  public:
     explicit ProgressBar(std::string label);
     ~ProgressBar();
     // Thread-safe; cheap when nothing needs redrawing.
     void update(double fraction);
     void finish();
 
-private:
+  private:
     std::string label_;
     std::chrono::steady_clock::time_point start_;
     std::mutex mutex_;

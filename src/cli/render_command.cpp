@@ -52,20 +52,24 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     options.adaptive = args.adaptive;
     const bool openEnded = args.timeLimit > 0.0 || args.targetError > 0.0;
     options.maxSpp = args.spp > 0 ? static_cast<std::uint64_t>(args.spp)
-                     : openEnded  ? (std::uint64_t{1} << 32)
-                                  : static_cast<std::uint64_t>(std::max(scene.camera.samplesPerPixel, 64));
+                     : openEnded
+                         ? (std::uint64_t{1} << 32)
+                         : static_cast<std::uint64_t>(std::max(scene.camera.samplesPerPixel, 64));
     if (!args.sampleRange.empty()) {
         const SampleRange range = parseSampleRange(args.sampleRange);
         if (args.spp > 0 && static_cast<std::uint64_t>(args.spp) != range.end - range.begin)
             throw UserError("give either --spp or --sample-range, not both");
-        if (args.adaptive) throw UserError("--adaptive cannot be combined with --sample-range: adaptive renders do not merge");
+        if (args.adaptive)
+            throw UserError(
+                "--adaptive cannot be combined with --sample-range: adaptive renders do not merge");
         options.sampleBegin = range.begin;
         options.maxSpp = range.end - range.begin;
     }
     Image reference;
     if (!args.reference.empty()) {
         reference = readImage(args.reference);
-        compareToReference(Image(scene.camera.width, scene.camera.height), reference);  // size check up front
+        compareToReference(Image(scene.camera.width, scene.camera.height),
+                           reference);  // size check up front
         options.reference = &reference;
     }
     std::ofstream log;
@@ -77,58 +81,71 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     // The scene hash: the scene text and every setting that changes the samples.
     std::ostringstream key;
     if (!args.scene.empty()) key << std::ifstream(args.scene, std::ios::binary).rdbuf();
-    key << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed << "|depth "
-        << options.path.maxDepth << "|rr " << options.path.rouletteDepth;
+    key << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed
+        << "|depth " << options.path.maxDepth << "|rr " << options.path.rouletteDepth;
     const std::string sceneHash = hashHex(args.scene.empty() ? key.str() + "<default>" : key.str());
 
     const Accel accel(scene);
     interrupted.store(false);
     options.cancel = &interrupted;
     auto previous = std::signal(SIGINT, onInterrupt);
-    const ProgressiveResult result = renderProgressive(scene, accel, options, [&](const PassReport& r) {
-        std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %.4g, rel. %.3f%%", r.pass, r.seconds, r.spp,
-                     r.estimate.rmse, 100.0 * r.estimate.relativeRmse);
-        if (r.truth)
-            std::fprintf(stderr, " | true RMSE %.4g, relMSE %.4g, MAE %.4g", r.truth->rmse, r.truth->relativeMse,
-                         r.truth->mae);
-        std::fprintf(stderr, "\n");
-        if (log.is_open()) log << passLogRow(r) << "\n" << std::flush;
-    });
+    const ProgressiveResult result =
+        renderProgressive(scene, accel, options, [&](const PassReport& r) {
+            std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %.4g, rel. %.3f%%",
+                         r.pass, r.seconds, r.spp, r.estimate.rmse,
+                         100.0 * r.estimate.relativeRmse);
+            if (r.truth)
+                std::fprintf(stderr, " | true RMSE %.4g, relMSE %.4g, MAE %.4g", r.truth->rmse,
+                             r.truth->relativeMse, r.truth->mae);
+            std::fprintf(stderr, "\n");
+            if (log.is_open()) log << passLogRow(r) << "\n" << std::flush;
+        });
     std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
 
     const PassReport& last = result.passes.back();
     ImageMetadata metadata;
-    metadata.attributes = {{"snell:integrator", "mc"},
-                           {"snell:scene", scene.source},
-                           {kMetaSceneHash, sceneHash},
-                           {"snell:seed", std::to_string(args.seed)},
-                           {kMetaSpp, std::to_string(last.spp)},
-                           {kMetaEstimatedRelRmse, std::to_string(last.estimate.relativeRmse)},
-                           {kMetaSampleRange, args.adaptive ? std::string("adaptive")
-                                                            : toString(SampleRange{result.sampleBegin, result.sampleEnd})},
-                           {"snell:stop", toString(result.stopReason)}};
-    const bool exr = args.output.size() >= 4 && (args.output.substr(args.output.size() - 4) == ".exr" ||
-                                                 args.output.substr(args.output.size() - 4) == ".EXR");
+    metadata.attributes = {
+        {"snell:integrator", "mc"},
+        {"snell:scene", scene.source},
+        {kMetaSceneHash, sceneHash},
+        {"snell:seed", std::to_string(args.seed)},
+        {kMetaSpp, std::to_string(last.spp)},
+        {kMetaEstimatedRelRmse, std::to_string(last.estimate.relativeRmse)},
+        {kMetaSampleRange, args.adaptive
+                               ? std::string("adaptive")
+                               : toString(SampleRange{result.sampleBegin, result.sampleEnd})},
+        {"snell:stop", toString(result.stopReason)}};
+    const bool exr =
+        args.output.size() >= 4 && (args.output.substr(args.output.size() - 4) == ".exr" ||
+                                    args.output.substr(args.output.size() - 4) == ".EXR");
     if (exr) {
         writeFilm(args.output, result.film, metadata);  // with the statistics channels, mergeable
     } else {
-        if (!args.sampleRange.empty()) throw UserError("--sample-range needs an .exr output (snell merge reads it)");
+        if (!args.sampleRange.empty())
+            throw UserError("--sample-range needs an .exr output (snell merge reads it)");
         writeImage(args.output, result.film.image(), metadata);
     }
     const RayCounts& c = result.counts;
-    std::fprintf(stderr,
-                 "wrote %s (%dx%d, mc, samples %s, stopped by %s): rays %llu (primary %llu, shadow %llu, reflection "
-                 "%llu, refraction %llu), BVH %.3f s%s%s\n",
-                 args.output.c_str(), scene.camera.width, scene.camera.height,
-                 args.adaptive ? "adaptive" : toString(SampleRange{result.sampleBegin, result.sampleEnd}).c_str(),
-                 toString(result.stopReason), static_cast<unsigned long long>(c.total()),
-                 static_cast<unsigned long long>(c.byKind[0]), static_cast<unsigned long long>(c.byKind[1]),
-                 static_cast<unsigned long long>(c.byKind[2]), static_cast<unsigned long long>(c.byKind[3]),
-                 accel.stats().buildSeconds,
-                 result.nonFiniteSamples ? (", " + std::to_string(result.nonFiniteSamples) + " NaN/Inf samples dropped").c_str() : "",
-                 result.lostSamples ? (", " + std::to_string(result.lostSamples) + " BSDF samples lost").c_str() : "");
-    std::printf("summary: %.2f spp, %.3f s, estimated relative RMSE %.4f%%\n", last.spp, result.seconds,
-                100.0 * last.estimate.relativeRmse);
+    std::fprintf(
+        stderr,
+        "wrote %s (%dx%d, mc, samples %s, stopped by %s): rays %llu (primary %llu, shadow %llu, "
+        "reflection "
+        "%llu, refraction %llu), BVH %.3f s%s%s\n",
+        args.output.c_str(), scene.camera.width, scene.camera.height,
+        args.adaptive ? "adaptive"
+                      : toString(SampleRange{result.sampleBegin, result.sampleEnd}).c_str(),
+        toString(result.stopReason), static_cast<unsigned long long>(c.total()),
+        static_cast<unsigned long long>(c.byKind[0]), static_cast<unsigned long long>(c.byKind[1]),
+        static_cast<unsigned long long>(c.byKind[2]), static_cast<unsigned long long>(c.byKind[3]),
+        accel.stats().buildSeconds,
+        result.nonFiniteSamples
+            ? (", " + std::to_string(result.nonFiniteSamples) + " NaN/Inf samples dropped").c_str()
+            : "",
+        result.lostSamples
+            ? (", " + std::to_string(result.lostSamples) + " BSDF samples lost").c_str()
+            : "");
+    std::printf("summary: %.2f spp, %.3f s, estimated relative RMSE %.4f%%\n", last.spp,
+                result.seconds, 100.0 * last.estimate.relativeRmse);
     return result.stopReason == StopReason::Cancelled ? 130 : 0;
 }
 
@@ -164,11 +181,15 @@ int runRender(const RenderArgs& args) {
     const bool monteCarlo = args.mode == "mc" || (!args.modeGiven && plan.monteCarlo);
     if (monteCarlo) return runMonteCarloRender(args, scene);
     if (plan.monteCarlo)
-        std::fprintf(stderr, "snell: warning: rough and milk glass need --mode mc; whitted renders them black\n");
-    if (args.timeLimit > 0.0 || args.targetError > 0.0 || args.adaptive || !args.sampleRange.empty() ||
-        !args.log.empty() || !args.reference.empty())
-        throw UserError("--time-limit, --target-error, --adaptive, --sample-range, --log and --reference need the "
-                        "Monte Carlo renderer (--mode mc, chosen by itself for rough or milk glass)");
+        std::fprintf(
+            stderr,
+            "snell: warning: rough and milk glass need --mode mc; whitted renders them black\n");
+    if (args.timeLimit > 0.0 || args.targetError > 0.0 || args.adaptive ||
+        !args.sampleRange.empty() || !args.log.empty() || !args.reference.empty())
+        throw UserError(
+            "--time-limit, --target-error, --adaptive, --sample-range, --log and --reference need "
+            "the "
+            "Monte Carlo renderer (--mode mc, chosen by itself for rough or milk glass)");
     const Accel accel(scene);
     ProgressBar bar("rendering");
     RenderOptions options;
@@ -180,15 +201,18 @@ int runRender(const RenderArgs& args) {
     writeImage(args.output, result.image);
 
     const RayCounts& c = result.counts;
-    std::fprintf(stderr,
-                 "wrote %s (%dx%d, %d spp): %.3f s (BVH %.3f s), rays %llu (primary %llu, shadow %llu, "
-                 "reflection %llu, refraction %llu), %.2f Mrays/s%s\n",
-                 args.output.c_str(), scene.camera.width, scene.camera.height, scene.camera.samplesPerPixel,
-                 result.seconds, accel.stats().buildSeconds, static_cast<unsigned long long>(c.total()),
-                 static_cast<unsigned long long>(c.byKind[0]), static_cast<unsigned long long>(c.byKind[1]),
-                 static_cast<unsigned long long>(c.byKind[2]), static_cast<unsigned long long>(c.byKind[3]),
-                 c.total() / result.seconds * 1e-6,
-                 result.nonFiniteSamples ? (", " + std::to_string(result.nonFiniteSamples) + " NaN/Inf samples dropped").c_str() : "");
+    std::fprintf(
+        stderr,
+        "wrote %s (%dx%d, %d spp): %.3f s (BVH %.3f s), rays %llu (primary %llu, shadow %llu, "
+        "reflection %llu, refraction %llu), %.2f Mrays/s%s\n",
+        args.output.c_str(), scene.camera.width, scene.camera.height, scene.camera.samplesPerPixel,
+        result.seconds, accel.stats().buildSeconds, static_cast<unsigned long long>(c.total()),
+        static_cast<unsigned long long>(c.byKind[0]), static_cast<unsigned long long>(c.byKind[1]),
+        static_cast<unsigned long long>(c.byKind[2]), static_cast<unsigned long long>(c.byKind[3]),
+        c.total() / result.seconds * 1e-6,
+        result.nonFiniteSamples
+            ? (", " + std::to_string(result.nonFiniteSamples) + " NaN/Inf samples dropped").c_str()
+            : "");
     return 0;
 }
 
@@ -196,30 +220,44 @@ int runRender(const RenderArgs& args) {
 
 Command addRenderCommand(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
-    CLI::App* sub = app.add_subcommand("render", "Render a scene (or the built-in default scene) to PNG or EXR");
-    sub->add_option("scene", args->scene, "Scene file (snell JSON); omit for the built-in default scene");
-    sub->add_option("-o,--output", args->output, "Output image: .png (sRGB 8-bit) or .exr (linear float32)")
+    CLI::App* sub = app.add_subcommand(
+        "render", "Render a scene (or the built-in default scene) to PNG or EXR");
+    sub->add_option("scene", args->scene,
+                    "Scene file (snell JSON); omit for the built-in default scene");
+    sub->add_option("-o,--output", args->output,
+                    "Output image: .png (sRGB 8-bit) or .exr (linear float32)")
         ->capture_default_str();
-    sub->add_option("--width", args->width, "Image width in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
-    sub->add_option("--height", args->height, "Image height in pixels (overrides the scene)")->check(CLI::Range(1, 16384));
-    sub->add_option("--spp", args->spp, "Samples per pixel (overrides the scene)")->check(CLI::Range(1, 1 << 16));
-    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+    sub->add_option("--width", args->width, "Image width in pixels (overrides the scene)")
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--height", args->height, "Image height in pixels (overrides the scene)")
+        ->check(CLI::Range(1, 16384));
+    sub->add_option("--spp", args->spp, "Samples per pixel (overrides the scene)")
+        ->check(CLI::Range(1, 1 << 16));
+    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
     sub->add_option("--seed", args->seed, "Seed of the pixel jitter")->capture_default_str();
-    CLI::Option* mode = sub->add_option("--mode", args->mode,
-                                        "Renderer: whitted (ray tracer), raster (scanline + z-buffer) or mc (progressive "
-                                        "Monte Carlo; the default when a material is rough_glass or diffuse_transmission)")
-                            ->check(CLI::IsMember({"whitted", "raster", "mc"}))
-                            ->capture_default_str();
+    CLI::Option* mode =
+        sub->add_option(
+               "--mode", args->mode,
+               "Renderer: whitted (ray tracer), raster (scanline + z-buffer) or mc (progressive "
+               "Monte Carlo; the default when a material is rough_glass or diffuse_transmission)")
+            ->check(CLI::IsMember({"whitted", "raster", "mc"}))
+            ->capture_default_str();
     addRasterOptions(sub, args->raster);
-    sub->add_option("--time-limit", args->timeLimit, "mc: stop after this many seconds")->check(CLI::PositiveNumber);
-    sub->add_option("--target-error", args->targetError,
-                    "mc: stop when the estimated relative RMSE of the image falls to this (e.g. 0.01)")
+    sub->add_option("--time-limit", args->timeLimit, "mc: stop after this many seconds")
         ->check(CLI::PositiveNumber);
-    sub->add_flag("--adaptive", args->adaptive, "mc: more samples where the per-pixel variance is largest");
+    sub->add_option(
+           "--target-error", args->targetError,
+           "mc: stop when the estimated relative RMSE of the image falls to this (e.g. 0.01)")
+        ->check(CLI::PositiveNumber);
+    sub->add_flag("--adaptive", args->adaptive,
+                  "mc: more samples where the per-pixel variance is largest");
     sub->add_option("--sample-range", args->sampleRange,
                     "mc: render samples A..B-1 of every pixel to an .exr, for `snell merge`");
-    sub->add_option("--log", args->log, "mc: CSV with one row per pass (time, spp, estimated and true errors)");
-    sub->add_option("--reference", args->reference, "mc: reference image; adds true RMSE, relMSE and MAE to the log")
+    sub->add_option("--log", args->log,
+                    "mc: CSV with one row per pass (time, spp, estimated and true errors)");
+    sub->add_option("--reference", args->reference,
+                    "mc: reference image; adds true RMSE, relMSE and MAE to the log")
         ->check(CLI::ExistingFile);
     return [args, mode] {
         args->modeGiven = mode->count() > 0;

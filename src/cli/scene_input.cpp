@@ -4,6 +4,8 @@
 
 namespace snell::cli {
 
-Scene loadSceneOrDefault(const std::string& path) { return path.empty() ? defaultScene() : loadScene(path); }
+Scene loadSceneOrDefault(const std::string& path) {
+    return path.empty() ? defaultScene() : loadScene(path);
+}
 
 }  // namespace snell::cli

@@ -27,12 +27,16 @@ Vec3 toVec3(const std::vector<double>& v, const char* option) {
 }
 
 NamedTracer tracerNamed(const std::string& name) {
-    if (name == "analytic") return {"analytic", analyticPlateTracer(), TolerancePolicy::doublePrecision()};
+    if (name == "analytic")
+        return {"analytic", analyticPlateTracer(), TolerancePolicy::doublePrecision()};
     if (name == "embree")
-        return {"embree refined", embreePlateTracer({PlateTraceMode::Refined}), TolerancePolicy::doublePrecision()};
+        return {"embree refined", embreePlateTracer({PlateTraceMode::Refined}),
+                TolerancePolicy::doublePrecision()};
     if (name == "embree-float32")
-        return {"embree float32", embreePlateTracer({PlateTraceMode::Float32}), TolerancePolicy::float32ReportOnly()};
-    throw UserError("--tracer: unknown tracer \"" + name + "\" (known: analytic, embree, embree-float32)");
+        return {"embree float32", embreePlateTracer({PlateTraceMode::Float32}),
+                TolerancePolicy::float32ReportOnly()};
+    throw UserError("--tracer: unknown tracer \"" + name +
+                    "\" (known: analytic, embree, embree-float32)");
 }
 
 int runValidateRefraction(const ValidateArgs& args) {
@@ -41,8 +45,10 @@ int runValidateRefraction(const ValidateArgs& args) {
     if (!args.outsideIors.empty()) options.outsideIors = args.outsideIors;
     if (!args.anglesDegrees.empty() || !args.anglesRadians.empty()) {
         options.incidences.clear();
-        for (double d : args.anglesDegrees) options.incidences.push_back(IncidenceAngle::fromDegrees(d));
-        for (double r : args.anglesRadians) options.incidences.push_back(IncidenceAngle::fromRadians(r));
+        for (double d : args.anglesDegrees)
+            options.incidences.push_back(IncidenceAngle::fromDegrees(d));
+        for (double r : args.anglesRadians)
+            options.incidences.push_back(IncidenceAngle::fromRadians(r));
     }
     if (!args.thicknesses.empty()) options.thicknesses = args.thicknesses;
     if (!args.normals.empty()) {
@@ -67,7 +73,8 @@ int runValidateRefraction(const ValidateArgs& args) {
     if (!args.markdown.empty()) {
         // Regenerates the Results section of an existing document in place.
         std::ifstream in(args.markdown);
-        if (!in) throw UserError(SourceLocation{args.markdown, "", 0, 0}, "cannot read the document");
+        if (!in)
+            throw UserError(SourceLocation{args.markdown, "", 0, 0}, "cannot read the document");
         std::stringstream document, results;
         document << in.rdbuf();
         writeMarkdown(results, report);
@@ -76,7 +83,9 @@ int runValidateRefraction(const ValidateArgs& args) {
         {
             std::ofstream out(temporary);
             out << updated;
-            if (!out) throw UserError(SourceLocation{args.markdown, "", 0, 0}, "cannot write the document");
+            if (!out)
+                throw UserError(SourceLocation{args.markdown, "", 0, 0},
+                                "cannot write the document");
         }
         std::rename(temporary.c_str(), args.markdown.c_str());
     }
@@ -88,31 +97,42 @@ int runValidateRefraction(const ValidateArgs& args) {
 
 Command addValidateCommand(CLI::App& app) {
     auto args = std::make_shared<ValidateArgs>();
-    CLI::App* validate = app.add_subcommand("validate", "Analytic physics checks (run `snell validate refraction`)");
+    CLI::App* validate =
+        app.add_subcommand("validate", "Analytic physics checks (run `snell validate refraction`)");
     validate->require_subcommand(1);
-    CLI::App* sub = validate->add_subcommand(
-        "refraction",
-        "Rays through thick plates, traced and compared with closed forms: lateral offset, exit direction, exit point, "
-        "Fresnel R + T = 1 and the critical angle. Prints a table ending in `refraction validation: N passed, M "
-        "failed`; exits 0 only when all pass");
-    sub->add_option("--ior", args->iors, "Plate indices of refraction (default 1.0001 1.333 1.5 2.42 4)");
-    sub->add_option("--outside-ior", args->outsideIors, "Indices of the medium around the plate (default 1 1.333)");
+    CLI::App* sub =
+        validate->add_subcommand("refraction",
+                                 "Rays through thick plates, traced and compared with closed "
+                                 "forms: lateral offset, exit direction, exit point, "
+                                 "Fresnel R + T = 1 and the critical angle. Prints a table ending "
+                                 "in `refraction validation: N passed, M "
+                                 "failed`; exits 0 only when all pass");
+    sub->add_option("--ior", args->iors,
+                    "Plate indices of refraction (default 1.0001 1.333 1.5 2.42 4)");
+    sub->add_option("--outside-ior", args->outsideIors,
+                    "Indices of the medium around the plate (default 1 1.333)");
     sub->add_option("--angle", args->anglesDegrees, "Angles of incidence in degrees, [0, 90)");
-    sub->add_option("--angle-rad", args->anglesRadians, "Angles of incidence in radians (e.g. 1e-6)");
-    sub->add_option("--thickness", args->thicknesses, "Plate thicknesses in metres (default 1e-4 1e-2 1 1e3)");
-    sub->add_option("--normal", args->normals, "Plate normal x,y,z (repeatable; default: axis-aligned and tilted)")
+    sub->add_option("--angle-rad", args->anglesRadians,
+                    "Angles of incidence in radians (e.g. 1e-6)");
+    sub->add_option("--thickness", args->thicknesses,
+                    "Plate thicknesses in metres (default 1e-4 1e-2 1 1e3)");
+    sub->add_option("--normal", args->normals,
+                    "Plate normal x,y,z (repeatable; default: axis-aligned and tilted)")
         ->delimiter(',')
         ->expected(3)
         ->allow_extra_args(false);
-    sub->add_option("--position", args->positions, "Plate centre x,y,z in metres (repeatable; default origin and 1e5 away)")
+    sub->add_option("--position", args->positions,
+                    "Plate centre x,y,z in metres (repeatable; default origin and 1e5 away)")
         ->delimiter(',')
         ->expected(3)
         ->allow_extra_args(false);
-    sub->add_option("--tracer", args->tracers, "Tracers: analytic, embree (refined in double), embree-float32")
+    sub->add_option("--tracer", args->tracers,
+                    "Tracers: analytic, embree (refined in double), embree-float32")
         ->capture_default_str();
     sub->add_option("--csv", args->csv, "Also write one CSV row per case and tracer");
     sub->add_option("--json", args->json, "Also write one JSON record per case and tracer");
-    sub->add_option("--markdown", args->markdown, "Regenerate the Results section of this document (docs/validation.md)");
+    sub->add_option("--markdown", args->markdown,
+                    "Regenerate the Results section of this document (docs/validation.md)");
     return [args, sub] { return sub->parsed() ? runValidateRefraction(*args) : 0; };
 }
 

@@ -18,5 +18,7 @@ namespace glm {
 std::ostream& operator<<(std::ostream& os, const dvec3& v) {
     return os << '(' << v.x << ", " << v.y << ", " << v.z << ')';
 }
-std::ostream& operator<<(std::ostream& os, const dvec2& v) { return os << '(' << v.x << ", " << v.y << ')'; }
+std::ostream& operator<<(std::ostream& os, const dvec2& v) {
+    return os << '(' << v.x << ", " << v.y << ')';
+}
 }  // namespace glm

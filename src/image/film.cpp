@@ -111,7 +111,8 @@ void writeFilm(const std::string& path, const Film& film, const ImageMetadata& m
         out[9] = static_cast<float>(p.n);  // exact below 2^24 samples per pixel
     }
     writeExrChannels(path, film.width(), film.height(),
-                     std::vector<std::string>(std::begin(kChannels), std::end(kChannels)), data, metadata);
+                     std::vector<std::string>(std::begin(kChannels), std::end(kChannels)), data,
+                     metadata);
 }
 
 Film readFilm(const std::string& path, ImageMetadata* metadata) {

@@ -17,11 +17,13 @@ enum class FileKind { Png, Exr };
 
 FileKind kindOf(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
     if (ext == ".png") return FileKind::Png;
     if (ext == ".exr") return FileKind::Exr;
-    throw UserError(SourceLocation{path, "", 0, 0},
-                    "unknown image format \"" + ext + "\" (use .png for viewing or .exr for linear data)");
+    throw UserError(
+        SourceLocation{path, "", 0, 0},
+        "unknown image format \"" + ext + "\" (use .png for viewing or .exr for linear data)");
 }
 
 std::filesystem::path folderOf(const std::string& path) {
@@ -46,19 +48,23 @@ void checkWritableImagePath(const std::string& path) {
     const std::filesystem::path folder = folderOf(path);
     std::error_code ec;
     if (!std::filesystem::is_directory(folder, ec))
-        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" + folder.string() + "\" does not exist");
+        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" +
+                                                            folder.string() + "\" does not exist");
     if (access(folder.c_str(), W_OK) != 0)
-        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" + folder.string() + "\" is not writable");
+        throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the image: folder \"" +
+                                                            folder.string() + "\" is not writable");
 }
 
 namespace {
 
 // Writes `spec` and `data` to a temporary name in the target's folder, then renames it over
 // the target: the rename is atomic, so a failure never leaves a truncated image behind.
-void writeViaTemporary(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type, const void* data) {
+void writeViaTemporary(const std::string& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc type,
+                       const void* data) {
     checkWritableImagePath(path);
     const std::filesystem::path target(path);
-    std::string temporaryName = ".";  // built by appending: GCC 12 warns falsely on operator+ chains
+    std::string temporaryName =
+        ".";  // built by appending: GCC 12 warns falsely on operator+ chains
     temporaryName += target.stem().string();
     temporaryName += ".tmp-" + std::to_string(getpid());
     temporaryName += target.extension().string();  // kept, so OIIO picks the format
@@ -81,7 +87,8 @@ void writeViaTemporary(const std::string& path, const OIIO::ImageSpec& spec, OII
 
 void writeImage(const std::string& path, const Image& image, const ImageMetadata& metadata) {
     const FileKind kind = kindOf(path);
-    const OIIO::TypeDesc type = kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
+    const OIIO::TypeDesc type =
+        kind == FileKind::Exr ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
     OIIO::ImageSpec spec(image.width, image.height, 3, type);
     for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
     if (kind == FileKind::Exr) {
@@ -92,18 +99,22 @@ void writeImage(const std::string& path, const Image& image, const ImageMetadata
     spec.attribute("oiio:ColorSpace", "sRGB");
     std::vector<unsigned char> encoded(image.pixels.size());
     for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-        const double v = std::isfinite(image.pixels[i]) ? srgbEncode(std::max(0.0f, image.pixels[i])) : 0.0;
+        const double v =
+            std::isfinite(image.pixels[i]) ? srgbEncode(std::max(0.0f, image.pixels[i])) : 0.0;
         encoded[i] = static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
     }
     writeViaTemporary(path, spec, type, encoded.data());
 }
 
-void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channelNames,
-                      const std::vector<float>& data, const ImageMetadata& metadata) {
+void writeExrChannels(const std::string& path, int width, int height,
+                      const std::vector<std::string>& channelNames, const std::vector<float>& data,
+                      const ImageMetadata& metadata) {
     if (kindOf(path) != FileKind::Exr)
-        throw UserError(SourceLocation{path, "", 0, 0}, "this image must be written as .exr: it holds more than RGB");
+        throw UserError(SourceLocation{path, "", 0, 0},
+                        "this image must be written as .exr: it holds more than RGB");
     SNELL_CHECK(data.size() == static_cast<std::size_t>(width) * height * channelNames.size());
-    OIIO::ImageSpec spec(width, height, static_cast<int>(channelNames.size()), OIIO::TypeDesc::FLOAT);
+    OIIO::ImageSpec spec(width, height, static_cast<int>(channelNames.size()),
+                         OIIO::TypeDesc::FLOAT);
     spec.channelnames = channelNames;
     spec.attribute("compression", "zip");
     for (const auto& [key, value] : metadata.attributes) spec.attribute(key, value);
@@ -112,13 +123,16 @@ void writeExrChannels(const std::string& path, int width, int height, const std:
 
 Image readImage(const std::string& path, ImageMetadata* metadata) {
     auto in = OIIO::ImageInput::open(path);
-    if (!in) throw UserError(SourceLocation{path, "", 0, 0}, "cannot read the image: " + OIIO::geterror());
+    if (!in)
+        throw UserError(SourceLocation{path, "", 0, 0},
+                        "cannot read the image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
     Image image(spec.width, spec.height);
     std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
         throw UserError(SourceLocation{path, "", 0, 0}, "cannot read the image: " + in->geterror());
-    const bool encodedSrgb = spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
+    const bool encodedSrgb =
+        spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
     for (std::size_t p = 0; p < static_cast<std::size_t>(spec.width) * spec.height; ++p) {
         for (int c = 0; c < 3; ++c) {
             const float v = all[p * spec.nchannels + std::min(c, spec.nchannels - 1)];
@@ -128,7 +142,8 @@ Image readImage(const std::string& path, ImageMetadata* metadata) {
     if (metadata) {
         for (const auto& attribute : spec.extra_attribs)
             if (attribute.type() == OIIO::TypeDesc::STRING)
-                metadata->attributes.emplace_back(attribute.name().string(), attribute.get_string());
+                metadata->attributes.emplace_back(attribute.name().string(),
+                                                  attribute.get_string());
     }
     in->close();
     return image;

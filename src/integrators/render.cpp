@@ -14,7 +14,8 @@ namespace snell {
 
 Vec2 pixelSamplePosition(int x, int y, int index, int count, std::uint64_t seed, int width) {
     if (count == 1) return {x + 0.5, y + 0.5};
-    const std::uint64_t pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) + static_cast<std::uint64_t>(x);
+    const std::uint64_t pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(width) +
+                                static_cast<std::uint64_t>(x);
     SampleStream stream(seed, pixel, static_cast<std::uint64_t>(index));
     const double jx = stream.next(), jy = stream.next();
     const int k = static_cast<int>(std::lround(std::sqrt(count)));
@@ -24,11 +25,14 @@ Vec2 pixelSamplePosition(int x, int y, int index, int count, std::uint64_t seed,
     std::iota(rows.begin(), rows.end(), 0);
     SampleStream shuffle(seed ^ 0x5bd1e995ULL, pixel, 0xFFFFFFFFULL);
     for (int i = count - 1; i > 0; --i)
-        std::swap(rows[static_cast<std::size_t>(i)], rows[static_cast<std::size_t>(shuffle.nextBits() % static_cast<std::uint64_t>(i + 1))]);
+        std::swap(
+            rows[static_cast<std::size_t>(i)],
+            rows[static_cast<std::size_t>(shuffle.nextBits() % static_cast<std::uint64_t>(i + 1))]);
     return {x + (index + jx) / count, y + (rows[static_cast<std::size_t>(index)] + jy) / count};
 }
 
-RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options) {
+RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& plan,
+                           const RenderOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const PinholeCamera camera(scene.camera);
     const WhittedIntegrator integrator(scene, accel, plan);
@@ -42,8 +46,10 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
     result.image = Image(width, height);
     std::vector<RayCounts> tileCounts(static_cast<std::size_t>(tileCount));
     std::vector<std::uint64_t> tileNonFinite(static_cast<std::size_t>(tileCount), 0);
-    std::vector<std::vector<RecordedRay>> tileRays(options.recordRays ? static_cast<std::size_t>(tileCount) : 0);
-    std::vector<std::array<std::uint64_t, kRayKinds>> tileTicks(static_cast<std::size_t>(tileCount));
+    std::vector<std::vector<RecordedRay>> tileRays(
+        options.recordRays ? static_cast<std::size_t>(tileCount) : 0);
+    std::vector<std::array<std::uint64_t, kRayKinds>> tileTicks(
+        static_cast<std::size_t>(tileCount));
     std::atomic<int> tilesDone{0};
 
     auto renderTile = [&](int tile) {
@@ -57,7 +63,8 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                 int kept = 0;
                 for (int s = 0; s < spp; ++s) {
                     const Vec2 film = pixelSamplePosition(x, y, s, spp, options.seed, width);
-                    const Color L = integrator.radiance(camera.position, camera.rayDirection(film.x, film.y), context);
+                    const Color L = integrator.radiance(
+                        camera.position, camera.rayDirection(film.x, film.y), context);
                     if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film (DESIGN.md)
                         ++tileNonFinite[static_cast<std::size_t>(tile)];
                         continue;
@@ -76,20 +83,25 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
 
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1), [&](const tbb::blocked_range<int>& range) {
-            for (int tile = range.begin(); tile != range.end(); ++tile) renderTile(tile);
-        });
+        tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1),
+                          [&](const tbb::blocked_range<int>& range) {
+                              for (int tile = range.begin(); tile != range.end(); ++tile)
+                                  renderTile(tile);
+                          });
     });
 
     for (int t = 0; t < tileCount; ++t) {
         result.counts += tileCounts[static_cast<std::size_t>(t)];
         result.nonFiniteSamples += tileNonFinite[static_cast<std::size_t>(t)];
-        for (int k = 0; k < kRayKinds; ++k) result.ticksByKind[static_cast<std::size_t>(k)] += tileTicks[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)];
+        for (int k = 0; k < kRayKinds; ++k)
+            result.ticksByKind[static_cast<std::size_t>(k)] +=
+                tileTicks[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)];
         if (options.recordRays)
             result.rays.insert(result.rays.end(), tileRays[static_cast<std::size_t>(t)].begin(),
                                tileRays[static_cast<std::size_t>(t)].end());
     }
-    result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
 }
 

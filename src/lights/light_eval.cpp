@@ -6,9 +6,12 @@ namespace snell {
 
 double attenuationFactor(const Light& light, double r) {
     switch (light.attenuation) {
-        case Attenuation::InverseSquare: return 1.0 / (r * r);
-        case Attenuation::Lecture: return 1.0 / (r + light.lectureK);
-        case Attenuation::None: return 1.0;
+        case Attenuation::InverseSquare:
+            return 1.0 / (r * r);
+        case Attenuation::Lecture:
+            return 1.0 / (r + light.lectureK);
+        case Attenuation::None:
+            return 1.0;
     }
     return 1.0;
 }
@@ -26,9 +29,11 @@ double spotConeFactor(const Light& light, double cosTheta) {
 
 std::optional<LightSample> illuminate(const Light& light, const Vec3& p) {
     switch (light.type) {
-        case LightType::Ambient: return std::nullopt;
+        case LightType::Ambient:
+            return std::nullopt;
         case LightType::Distant:
-            return LightSample{-light.direction, std::numeric_limits<double>::infinity(), light.intensity};
+            return LightSample{-light.direction, std::numeric_limits<double>::infinity(),
+                               light.intensity};
         case LightType::Point:
         case LightType::Spot: {
             const Vec3 toLight = light.position - p;
@@ -36,7 +41,8 @@ std::optional<LightSample> illuminate(const Light& light, const Vec3& p) {
             if (!(r > 0.0)) return std::nullopt;
             const Vec3 wi = toLight / r;
             double factor = attenuationFactor(light, r);
-            if (light.type == LightType::Spot) factor *= spotConeFactor(light, glm::dot(-wi, light.direction));
+            if (light.type == LightType::Spot)
+                factor *= spotConeFactor(light, glm::dot(-wi, light.direction));
             if (factor <= 0.0) return std::nullopt;
             return LightSample{wi, r, light.intensity * factor};
         }

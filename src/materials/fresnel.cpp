@@ -7,7 +7,9 @@ namespace snell {
 namespace {
 // Total internal reflection iff eta^2 cos^2(theta_t) < 0; exactly at the critical angle
 // it is 0 and the light is still totally reflected, except at eta = 1 (no interface).
-bool totallyReflected(double etaCosT2, double q) { return etaCosT2 < 0.0 || (etaCosT2 == 0.0 && q < 0.0); }
+bool totallyReflected(double etaCosT2, double q) {
+    return etaCosT2 < 0.0 || (etaCosT2 == 0.0 && q < 0.0);
+}
 }  // namespace
 
 std::optional<double> cosThetaTransmitted(double cosThetaI, double eta) {
@@ -36,7 +38,8 @@ double fresnelDielectric(double cosThetaI, double eta) {
     // The q form of r_p cancels in (eta^2 + 1) c^2 - 1 when light leaves a much denser
     // medium (eta well below 1, c near 1): 288 ulps at n = 10. There the direct form has
     // no cancellation (eta^2 c << g), and near eta = 1 the q form is the exact one.
-    const double rp = q < -0.25 ? (eta2 * c - g) / pDen : q * ((eta2 + 1.0) * c * c - 1.0) / (pDen * pDen);
+    const double rp =
+        q < -0.25 ? (eta2 * c - g) / pDen : q * ((eta2 + 1.0) * c * c - 1.0) / (pDen * pDen);
     return std::clamp(0.5 * (rs * rs + rp * rp), 0.0, 1.0);
 }
 

@@ -35,6 +35,8 @@ std::string_view defaultSceneText() {
 })";
 }
 
-Scene defaultScene() { return parseScene(defaultSceneText(), "<default scene>"); }
+Scene defaultScene() {
+    return parseScene(defaultSceneText(), "<default scene>");
+}
 
 }  // namespace snell

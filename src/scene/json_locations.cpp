@@ -7,7 +7,7 @@ namespace snell {
 namespace {
 
 class Scanner {
-public:
+  public:
     Scanner(std::string_view text, JsonLocations& out) : text_(text), out_(out) {}
 
     void value(const std::string& path) {
@@ -58,7 +58,7 @@ public:
         }
     }
 
-private:
+  private:
     bool atEnd() const { return pos_ >= text_.size(); }
     char peek() const { return atEnd() ? '\0' : text_[pos_]; }
     void advance() {

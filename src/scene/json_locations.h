@@ -17,7 +17,9 @@ using JsonLocations = std::unordered_map<std::string, TextPosition>;
 
 // Where the key of an object member stands (for "unknown key" errors), as opposed
 // to its value, which is stored under the plain path.
-inline std::string keyLocationPath(const std::string& path) { return "key:" + path; }
+inline std::string keyLocationPath(const std::string& path) {
+    return "key:" + path;
+}
 
 // Requires syntactically valid JSON (call after a successful parse).
 JsonLocations locateJsonValues(std::string_view text);

@@ -6,20 +6,28 @@ namespace snell {
 
 const char* toString(LightType t) {
     switch (t) {
-        case LightType::Ambient: return "ambient";
-        case LightType::Point: return "point";
-        case LightType::Spot: return "spot";
-        case LightType::Distant: return "distant";
+        case LightType::Ambient:
+            return "ambient";
+        case LightType::Point:
+            return "point";
+        case LightType::Spot:
+            return "spot";
+        case LightType::Distant:
+            return "distant";
     }
     return "?";
 }
 
 const char* toString(ShapeType t) {
     switch (t) {
-        case ShapeType::Sphere: return "sphere";
-        case ShapeType::Box: return "box";
-        case ShapeType::Quad: return "quad";
-        case ShapeType::Mesh: return "mesh";
+        case ShapeType::Sphere:
+            return "sphere";
+        case ShapeType::Box:
+            return "box";
+        case ShapeType::Quad:
+            return "quad";
+        case ShapeType::Mesh:
+            return "mesh";
     }
     return "?";
 }
@@ -30,9 +38,12 @@ const char* toString(ReflectionModel m) {
 
 const char* toString(Attenuation a) {
     switch (a) {
-        case Attenuation::InverseSquare: return "inverse_square";
-        case Attenuation::Lecture: return "lecture";
-        case Attenuation::None: return "none";
+        case Attenuation::InverseSquare:
+            return "inverse_square";
+        case Attenuation::Lecture:
+            return "lecture";
+        case Attenuation::None:
+            return "none";
     }
     return "?";
 }
@@ -46,10 +57,12 @@ Mesh tessellateSphere(const Sphere& sphere, int rings, int segments) {
         const double theta = kPi * i / rings;
         for (int j = 0; j <= segments; ++j) {
             const double phi = 2.0 * kPi * j / segments;
-            const Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
+            const Vec3 n(std::sin(theta) * std::cos(phi), std::cos(theta),
+                         -std::sin(theta) * std::sin(phi));
             mesh.positions.push_back(sphere.center + sphere.radius * n);
             mesh.normals.push_back(n);
-            mesh.uvs.push_back({static_cast<double>(j) / segments, 1.0 - static_cast<double>(i) / rings});
+            mesh.uvs.push_back(
+                {static_cast<double>(j) / segments, 1.0 - static_cast<double>(i) / rings});
         }
     }
     const unsigned stride = static_cast<unsigned>(segments + 1);

@@ -36,7 +36,8 @@ struct ParseContext {
     JsonLocations locations;
 
     // Fails at the value at `path`, or at its key when `atKey`.
-    [[noreturn]] void fail(const std::string& path, const std::string& message, bool atKey = false) const {
+    [[noreturn]] void fail(const std::string& path, const std::string& message,
+                           bool atKey = false) const {
         SourceLocation where{source, path, 0, 0};
         if (auto it = locations.find(atKey ? keyLocationPath(path) : path); it != locations.end()) {
             where.line = it->second.line;
@@ -49,7 +50,7 @@ struct ParseContext {
 // A JSON object being read: typed getters with defaults and range checks, and a
 // final check that every key present was one the reader asked for.
 class ObjectReader {
-public:
+  public:
     ObjectReader(const ParseContext& context, const json& value, std::string path)
         : context_(context), value_(value), path_(std::move(path)) {
         if (!value_.is_object()) fail("expected an object, got " + describe(value_));
@@ -81,7 +82,8 @@ public:
     int integer(const std::string& key, int fallback, int lo, int hi, const std::string& what) {
         if (!has(key)) return fallback;
         const json& v = raw(key);
-        if (!v.is_number_integer() && !(v.is_number() && v.get<double>() == std::floor(v.get<double>())))
+        if (!v.is_number_integer() &&
+            !(v.is_number() && v.get<double>() == std::floor(v.get<double>())))
             failAt(key, "expected " + what + ", got " + describe(v));
         const double d = v.get<double>();
         if (d < lo || d > hi)
@@ -126,14 +128,17 @@ public:
         }
         const Vec3 c = checkedVec3(v, pathOf(key), what);
         for (int i = 0; i < 3; ++i)
-            if (!(c[i] >= 0.0 && c[i] <= hi)) failAt(key, "expected " + what + ", got " + describe(v));
+            if (!(c[i] >= 0.0 && c[i] <= hi))
+                failAt(key, "expected " + what + ", got " + describe(v));
         return c;
     }
     // Rejects any key no getter asked for, naming the ones that are known.
     void finish() const {
         for (const auto& [key, _] : value_.items()) {
             if (!known_.count(key))
-                context_.fail(pathOf(key), "unknown key \"" + key + "\" (known: " + joinKeys(known_) + ")", true);
+                context_.fail(pathOf(key),
+                              "unknown key \"" + key + "\" (known: " + joinKeys(known_) + ")",
+                              true);
         }
     }
 
@@ -143,8 +148,8 @@ public:
         const double d = v.get<double>();
         const bool below = loOpen ? !(d > lo) : !(d >= lo);
         if (below || !(d <= hi) || !std::isfinite(d))
-            context_.fail(path, "expected " + what + " in " + (loOpen ? "(" : "[") + trim(lo) + ", " +
-                                    trim(hi) + "], got " + describe(v));
+            context_.fail(path, "expected " + what + " in " + (loOpen ? "(" : "[") + trim(lo) +
+                                    ", " + trim(hi) + "], got " + describe(v));
         return d;
     }
     Vec3 checkedVec3(const json& v, const std::string& path, const std::string& what) const {
@@ -165,7 +170,7 @@ public:
         return os.str();
     }
 
-private:
+  private:
     const ParseContext& context_;
     const json& value_;
     std::string path_;
@@ -187,14 +192,16 @@ void readCamera(ObjectReader r, Camera& camera) {
         camera.target = r.vec3("target", camera.target, "a point in metres");
     }
     camera.up = r.vec3("up", camera.up, "a direction");
-    camera.verticalFov =
-        radians(r.number("fov", degrees(camera.verticalFov), 0.0, 179.0, "a vertical field of view in degrees", true));
+    camera.verticalFov = radians(r.number("fov", degrees(camera.verticalFov), 0.0, 179.0,
+                                          "a vertical field of view in degrees", true));
     camera.width = r.integer("width", camera.width, 1, 16384, "an image width in pixels");
     camera.height = r.integer("height", camera.height, 1, 16384, "an image height in pixels");
-    camera.samplesPerPixel = r.integer("spp", camera.samplesPerPixel, 1, 1 << 16, "samples per pixel");
+    camera.samplesPerPixel =
+        r.integer("spp", camera.samplesPerPixel, 1, 1 << 16, "samples per pixel");
     const Vec3 view = camera.target - camera.position;
     if (glm::length(view) == 0.0) r.fail("the camera's target equals its position");
-    if (glm::length(glm::cross(view, camera.up)) <= 1e-12 * glm::length(view) * glm::length(camera.up))
+    if (glm::length(glm::cross(view, camera.up)) <=
+        1e-12 * glm::length(view) * glm::length(camera.up))
         r.failAt("up", "\"up\" must not be parallel to the viewing direction");
     r.finish();
 }
@@ -233,15 +240,18 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     }
     if (rough || r.has("roughness")) {
         if (!rough) r.failAt("roughness", "\"roughness\" needs \"type\": \"rough_glass\"");
-        m.roughness = r.number("roughness", m.roughness, 0.0, 1.0, "a roughness (GGX alpha = roughness^2)");
+        m.roughness =
+            r.number("roughness", m.roughness, 0.0, 1.0, "a roughness (GGX alpha = roughness^2)");
     }
     if (milk || r.has("reflectance")) {
-        if (!milk) r.failAt("reflectance", "\"reflectance\" needs \"type\": \"diffuse_transmission\"");
+        if (!milk)
+            r.failAt("reflectance", "\"reflectance\" needs \"type\": \"diffuse_transmission\"");
         m.transmittance = r.color("transmittance", Color(0.8), 1.0);
         m.reflectance = r.color("reflectance", m.reflectance, 1.0);
         for (int c = 0; c < 3; ++c)
             if (m.transmittance[c] + m.reflectance[c] > 1.0)
-                r.failAt("reflectance", "transmittance + reflectance must not exceed 1 in any channel");
+                r.failAt("reflectance",
+                         "transmittance + reflectance must not exceed 1 in any channel");
     }
     r.finish();
     return m;
@@ -275,10 +285,13 @@ Transform readTransform(ObjectReader r) {
     t.rotation = Mat3(rz * ry * rx);
     if (r.has("scale")) {
         const json& s = r.raw("scale");
-        t.scale = s.is_number() ? Vec3(r.checkedNumber(s, r.pathOf("scale"), 0.0, kHuge, "a positive scale", true))
-                                : r.checkedVec3(s, r.pathOf("scale"), "a scale");
+        t.scale =
+            s.is_number()
+                ? Vec3(r.checkedNumber(s, r.pathOf("scale"), 0.0, kHuge, "a positive scale", true))
+                : r.checkedVec3(s, r.pathOf("scale"), "a scale");
         for (int i = 0; i < 3; ++i)
-            if (!(t.scale[i] > 0.0)) r.failAt("scale", "scale factors must be positive, got " + describe(s));
+            if (!(t.scale[i] > 0.0))
+                r.failAt("scale", "scale factors must be positive, got " + describe(s));
     }
     r.finish();
     return t;
@@ -292,7 +305,8 @@ Mesh readMeshData(ObjectReader& r) {
         const int rings = g.integer("rings", 32, 2, 1 << 15, "a ring count");
         const int segments = g.integer("segments", 64, 3, 1 << 16, "a segment count");
         g.finish();
-        if (r.has("positions")) r.failAt("positions", "give either \"generate\" or \"positions\", not both");
+        if (r.has("positions"))
+            r.failAt("positions", "give either \"generate\" or \"positions\", not both");
         return tessellateSphere(Sphere{Vec3(0.0), 1.0}, rings, segments);
     }
     if (!r.has("positions")) r.fail("a mesh needs \"positions\" (or \"generate\")");
@@ -300,11 +314,13 @@ Mesh readMeshData(ObjectReader& r) {
     if (!positions.is_array() || positions.size() < 3)
         r.failAt("positions", "expected an array of at least 3 points [x, y, z]");
     for (std::size_t i = 0; i < positions.size(); ++i)
-        mesh.positions.push_back(r.checkedVec3(positions[i], r.pathOf("positions") + "[" + std::to_string(i) + "]", "a point"));
+        mesh.positions.push_back(r.checkedVec3(
+            positions[i], r.pathOf("positions") + "[" + std::to_string(i) + "]", "a point"));
     if (r.has("normals")) {
         const json& normals = r.raw("normals");
         if (!normals.is_array() || normals.size() != positions.size())
-            r.failAt("normals", "expected one normal per position (" + std::to_string(positions.size()) + ")");
+            r.failAt("normals",
+                     "expected one normal per position (" + std::to_string(positions.size()) + ")");
         for (std::size_t i = 0; i < normals.size(); ++i) {
             const std::string p = r.pathOf("normals") + "[" + std::to_string(i) + "]";
             const Vec3 n = r.checkedVec3(normals[i], p, "a normal");
@@ -323,8 +339,9 @@ Mesh readMeshData(ObjectReader& r) {
                 const std::string p = r.pathOf("indices") + "[" + std::to_string(i + k) + "]";
                 if (!v.is_number_integer() || v.get<long long>() < 0 ||
                     v.get<long long>() >= static_cast<long long>(positions.size()))
-                    r.context().fail(p, "expected a vertex index in [0, " + std::to_string(positions.size() - 1) +
-                                            "], got " + describe(v));
+                    r.context().fail(p, "expected a vertex index in [0, " +
+                                            std::to_string(positions.size() - 1) + "], got " +
+                                            describe(v));
                 tri[k] = v.get<unsigned>();
             }
             mesh.triangles.push_back(tri);
@@ -332,7 +349,8 @@ Mesh readMeshData(ObjectReader& r) {
     } else {
         if (positions.size() % 3 != 0)
             r.failAt("positions", "without \"indices\", positions come 3 per triangle");
-        for (unsigned i = 0; i < positions.size(); i += 3) mesh.triangles.push_back({i, i + 1, i + 2});
+        for (unsigned i = 0; i < positions.size(); i += 3)
+            mesh.triangles.push_back({i, i + 1, i + 2});
     }
     return mesh;
 }
@@ -340,8 +358,10 @@ Mesh readMeshData(ObjectReader& r) {
 Object readObject(ObjectReader r, const std::map<std::string, int>& materialIndex) {
     Object o;
     o.shape = r.choice<ShapeType>("type", ShapeType::Sphere,
-                                  {{"sphere", ShapeType::Sphere}, {"box", ShapeType::Box},
-                                   {"quad", ShapeType::Quad}, {"mesh", ShapeType::Mesh}});
+                                  {{"sphere", ShapeType::Sphere},
+                                   {"box", ShapeType::Box},
+                                   {"quad", ShapeType::Quad},
+                                   {"mesh", ShapeType::Mesh}});
     if (!r.has("type")) r.fail("an object needs a \"type\" (sphere, box, quad or mesh)");
     o.name = r.string("name", "");
     const std::string material = r.string("material", "default");
@@ -350,10 +370,13 @@ Object readObject(ObjectReader r, const std::map<std::string, int>& materialInde
     } else {
         std::set<std::string> names;
         for (const auto& [n, _] : materialIndex) names.insert(n);
-        r.failAt("material", "unknown material \"" + material + "\" (known: " + joinKeys(names) + ")");
+        r.failAt("material",
+                 "unknown material \"" + material + "\" (known: " + joinKeys(names) + ")");
     }
-    const Transform t = r.has("transform") ? readTransform(ObjectReader(r.context(), r.raw("transform"), r.pathOf("transform")))
-                                           : Transform{};
+    const Transform t =
+        r.has("transform")
+            ? readTransform(ObjectReader(r.context(), r.raw("transform"), r.pathOf("transform")))
+            : Transform{};
     switch (o.shape) {
         case ShapeType::Sphere: {
             const Vec3 center = r.vec3("center", Vec3(0.0), "a centre in metres");
@@ -379,7 +402,8 @@ Object readObject(ObjectReader r, const std::map<std::string, int>& materialInde
                 const json& s = r.raw("size");
                 if (!s.is_array() || s.size() != 2 || !s[0].is_number() || !s[1].is_number() ||
                     !(s[0].get<double>() > 0) || !(s[1].get<double>() > 0))
-                    r.failAt("size", "expected a positive [width, depth] in metres, got " + describe(s));
+                    r.failAt("size",
+                             "expected a positive [width, depth] in metres, got " + describe(s));
                 size = {s[0].get<double>(), s[1].get<double>()};
             }
             const Vec3 corner = t.point(Vec3(-0.5 * size.x, 0.0, 0.5 * size.y));
@@ -404,8 +428,10 @@ Light readLight(ObjectReader r) {
     Light l;
     if (!r.has("type")) r.fail("a light needs a \"type\" (ambient, point, spot or distant)");
     l.type = r.choice<LightType>("type", LightType::Point,
-                                 {{"ambient", LightType::Ambient}, {"point", LightType::Point},
-                                  {"spot", LightType::Spot}, {"distant", LightType::Distant}});
+                                 {{"ambient", LightType::Ambient},
+                                  {"point", LightType::Point},
+                                  {"spot", LightType::Spot},
+                                  {"distant", LightType::Distant}});
     l.name = r.string("name", "");
     const Color tint = r.color("color", Color(1.0));
     const char* powerKey = l.type == LightType::Distant ? "irradiance" : "intensity";
@@ -424,10 +450,12 @@ Light readLight(ObjectReader r) {
         l.direction = glm::normalize(d);
     }
     if (l.type == LightType::Spot) {
-        l.cutoff = radians(r.number("cutoff", degrees(l.cutoff), 0.0, 90.0, "a number of degrees", true));
-        l.falloff = r.choice<SpotFalloff>("falloff", l.falloff,
-                                          {{"lecture", SpotFalloff::Lecture}, {"gltf", SpotFalloff::Gltf}});
-        l.falloffExponent = r.number("exponent", l.falloffExponent, 0.0, 1e6, "a falloff exponent p");
+        l.cutoff =
+            radians(r.number("cutoff", degrees(l.cutoff), 0.0, 90.0, "a number of degrees", true));
+        l.falloff = r.choice<SpotFalloff>(
+            "falloff", l.falloff, {{"lecture", SpotFalloff::Lecture}, {"gltf", SpotFalloff::Gltf}});
+        l.falloffExponent =
+            r.number("exponent", l.falloffExponent, 0.0, 1e6, "a falloff exponent p");
         l.innerCone = radians(r.number("inner_cone", 0.0, 0.0, 90.0, "a number of degrees"));
         if (l.innerCone >= l.cutoff && l.falloff == SpotFalloff::Gltf)
             r.failAt("inner_cone", "the inner cone must be narrower than the cutoff");
@@ -441,12 +469,14 @@ Scene readScene(const json& root, const ParseContext& context) {
     Scene scene;
     scene.source = context.source;
     if (r.has("camera")) readCamera(ObjectReader(context, r.raw("camera"), "camera"), scene.camera);
-    scene.model = r.choice<ReflectionModel>("reflection_model", scene.model,
-                                            {{"lecture", ReflectionModel::Lecture},
-                                             {"physical", ReflectionModel::Physical}});
+    scene.model = r.choice<ReflectionModel>(
+        "reflection_model", scene.model,
+        {{"lecture", ReflectionModel::Lecture}, {"physical", ReflectionModel::Physical}});
     scene.background = r.color("background", scene.background);
-    scene.outsideIor = r.number("outside_ior", scene.outsideIor, 1.0, 100.0, "an index of refraction");
-    scene.limits.maxDepth = r.integer("max_depth", scene.limits.maxDepth, 0, 1000, "a recursion depth");
+    scene.outsideIor =
+        r.number("outside_ior", scene.outsideIor, 1.0, 100.0, "an index of refraction");
+    scene.limits.maxDepth =
+        r.integer("max_depth", scene.limits.maxDepth, 0, 1000, "a recursion depth");
     scene.limits.minContribution =
         r.number("min_contribution", scene.limits.minContribution, 0.0, 1.0, "a throughput cutoff");
 
@@ -459,7 +489,8 @@ Scene readScene(const json& root, const ParseContext& context) {
         if (!materials.is_object()) r.failAt("materials", "expected an object of named materials");
         for (const auto& [name, value] : materials.items()) {
             materialIndex[name] = static_cast<int>(scene.materials.size());
-            scene.materials.push_back(readMaterial(ObjectReader(context, value, "materials." + name), name, shadowTransmission));
+            scene.materials.push_back(readMaterial(
+                ObjectReader(context, value, "materials." + name), name, shadowTransmission));
         }
     }
     if (!materialIndex.count("default")) {
@@ -473,9 +504,12 @@ Scene readScene(const json& root, const ParseContext& context) {
         const json& array = r.raw(key);
         if (!array.is_array()) r.failAt(key, "expected an array");
         for (std::size_t i = 0; i < array.size(); ++i)
-            readOne(ObjectReader(context, array[i], std::string(key) + "[" + std::to_string(i) + "]"));
+            readOne(
+                ObjectReader(context, array[i], std::string(key) + "[" + std::to_string(i) + "]"));
     };
-    readArray("objects", [&](ObjectReader o) { scene.objects.push_back(readObject(std::move(o), materialIndex)); });
+    readArray("objects", [&](ObjectReader o) {
+        scene.objects.push_back(readObject(std::move(o), materialIndex));
+    });
     readArray("lights", [&](ObjectReader l) { scene.lights.push_back(readLight(std::move(l))); });
     r.finish();
     return scene;
@@ -491,8 +525,10 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
     } catch (const json::parse_error& e) {
         const TextPosition p = positionOfOffset(text, e.byte > 0 ? e.byte - 1 : 0);
         std::string what = e.what();
-        // nlohmann's message reads "[json.exception.parse_error.101] parse error at line ..., ...: <reason>"
-        if (auto colon = what.rfind(": "); colon != std::string::npos) what = what.substr(colon + 2);
+        // nlohmann's message reads "[json.exception.parse_error.101] parse error at line ..., ...:
+        // <reason>"
+        if (auto colon = what.rfind(": "); colon != std::string::npos)
+            what = what.substr(colon + 2);
         throw UserError(SourceLocation{sourceName, "", p.line, p.column}, "invalid JSON: " + what);
     }
     context.locations = locateJsonValues(text);

@@ -92,13 +92,16 @@ std::string checkFace(const std::optional<RayHit>& hit, int leftFace, const char
 // normal opposes d when entering, the one along d when leaving. Used when Embree's float32
 // answer contradicts the exact geometry, as it can at 89.999 degrees, where the front face
 // subtends too small an angle for a float triangle test (docs/validation.md).
-std::optional<RayHit> exactPlateFace(const Box& localBox, const Vec3& from, const Vec3& d, bool entering) {
+std::optional<RayHit> exactPlateFace(const Box& localBox, const Vec3& from, const Vec3& d,
+                                     bool entering) {
     const double along = glm::dot(localBox.axes[kPlateAxis], d);
     if (along == 0.0) return std::nullopt;
     const bool positiveFace = entering ? along < 0.0 : along > 0.0;
     const int face = 2 * kPlateAxis + (positiveFace ? 1 : 0);
     const double planeOffset = localBox.halfExtents[kPlateAxis];
-    const double t = ((positiveFace ? planeOffset : -planeOffset) - glm::dot(localBox.axes[kPlateAxis], from)) / along;
+    const double t =
+        ((positiveFace ? planeOffset : -planeOffset) - glm::dot(localBox.axes[kPlateAxis], from)) /
+        along;
     if (!(t > 0.0)) return std::nullopt;
     return RayHit{t, 0, 2 * face, Vec2(0.0)};
 }
@@ -114,8 +117,9 @@ TracedPlatePath traceRefined(const PlateScene& ps, const Vec3& origin, const Vec
     const double featureSize = 2.0 * ps.halfSide;
 
     auto first = accel.intersect(origin, d, std::numeric_limits<double>::infinity());
-    const bool entryConsistent = checkFace(first, -1, "entry").empty() &&
-                                 glm::dot(faceNormal(object.box, faceOf(first->primitive)), d) < 0.0;
+    const bool entryConsistent =
+        checkFace(first, -1, "entry").empty() &&
+        glm::dot(faceNormal(object.box, faceOf(first->primitive)), d) < 0.0;
     if (!entryConsistent) first = exactPlateFace(local.box, originLocal, d, true);
     if (auto why = checkFace(first, -1, "entry"); !why.empty()) return failed(why);
     const int entryFace = faceOf(first->primitive);

@@ -16,9 +16,9 @@
 namespace snell {
 
 struct RayHit {
-    double t = 0.0;     // distance along the unit direction (float32 precision)
-    int object = -1;    // index into Scene::objects
-    int primitive = 0;  // triangle index within the object (0 for spheres)
+    double t = 0.0;         // distance along the unit direction (float32 precision)
+    int object = -1;        // index into Scene::objects
+    int primitive = 0;      // triangle index within the object (0 for spheres)
     Vec2 barycentric{0.0};  // Embree's (u, v) of the triangle
 };
 
@@ -39,7 +39,7 @@ struct AccelStats {
 };
 
 class Accel {
-public:
+  public:
     explicit Accel(const Scene& scene);
     ~Accel();
     Accel(const Accel&) = delete;
@@ -72,7 +72,7 @@ public:
     const AccelStats& stats() const { return stats_; }
     const Vec3& frameOrigin() const { return frameOrigin_; }
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
     Vec3 frameOrigin_{0.0};

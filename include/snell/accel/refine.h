@@ -9,11 +9,11 @@
 namespace snell {
 
 struct SurfaceHit {
-    double t = 0.0;    // exact distance along the ray's unit direction
-    Vec3 p{0.0};       // hit point, world space
-    Vec3 ng{0.0};      // geometric normal, unit, pointing out of the object
-    Vec3 ns{0.0};      // shading normal (interpolated), unit, on the same side as ng
-    Vec2 uv{0.0};      // surface parameterisation in [0, 1]^2
+    double t = 0.0;  // exact distance along the ray's unit direction
+    Vec3 p{0.0};     // hit point, world space
+    Vec3 ng{0.0};    // geometric normal, unit, pointing out of the object
+    Vec3 ns{0.0};    // shading normal (interpolated), unit, on the same side as ng
+    Vec2 uv{0.0};    // surface parameterisation in [0, 1]^2
     int object = -1;
     int primitive = 0;
     int material = 0;

@@ -8,13 +8,13 @@
 namespace snell {
 
 struct PinholeCamera {
-    Vec3 position;        // eye, world space
-    Vec3 forward;         // unit viewing direction (camera -z)
-    Vec3 right;           // unit camera +x
-    Vec3 up;              // unit camera +y
-    double tanHalfFovY;   // tan(vertical fov / 2)
-    double aspect;        // width / height
-    int width, height;    // pixels
+    Vec3 position;       // eye, world space
+    Vec3 forward;        // unit viewing direction (camera -z)
+    Vec3 right;          // unit camera +x
+    Vec3 up;             // unit camera +y
+    double tanHalfFovY;  // tan(vertical fov / 2)
+    double aspect;       // width / height
+    int width, height;   // pixels
 
     explicit PinholeCamera(const Camera& camera);
 

@@ -17,14 +17,14 @@ struct SourceLocation {
 };
 
 class UserError : public std::runtime_error {
-public:
+  public:
     UserError(SourceLocation where, const std::string& message);
     explicit UserError(const std::string& message) : UserError(SourceLocation{}, message) {}
 
     const SourceLocation& where() const { return where_; }
     const std::string& message() const { return message_; }
 
-private:
+  private:
     SourceLocation where_;
     std::string message_;
 };
@@ -35,8 +35,8 @@ private:
 }  // namespace snell
 
 // Invariants: a failing CHECK is a bug in snell, never the user's input.
-#define SNELL_CHECK(cond)                                                   \
-    do {                                                                    \
+#define SNELL_CHECK(cond)                                                 \
+    do {                                                                  \
         if (!(cond)) ::snell::checkFailed(#cond, __FILE__, __LINE__, {}); \
     } while (0)
 #define SNELL_CHECK_MSG(cond, detail)                                           \

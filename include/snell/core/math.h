@@ -25,11 +25,19 @@ using Color = glm::dvec3;  // linear Rec.709 RGB
 inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kInvPi = std::numbers::inv_pi;
 
-constexpr double radians(double degrees) { return degrees * (kPi / 180.0); }
-constexpr double degrees(double radians) { return radians * (180.0 / kPi); }
+constexpr double radians(double degrees) {
+    return degrees * (kPi / 180.0);
+}
+constexpr double degrees(double radians) {
+    return radians * (180.0 / kPi);
+}
 
-inline double luminance(const Color& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; }
-inline double maxComponent(const Color& c) { return std::max(c.r, std::max(c.g, c.b)); }
+inline double luminance(const Color& c) {
+    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+}
+inline double maxComponent(const Color& c) {
+    return std::max(c.r, std::max(c.g, c.b));
+}
 inline bool isFinite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -53,7 +61,9 @@ inline double powExponent(double x, double n) {
 }
 
 // Reflect wo (pointing away from the surface) about n: the mirror direction, also away.
-inline Vec3 reflect(const Vec3& wo, const Vec3& n) { return 2.0 * glm::dot(wo, n) * n - wo; }
+inline Vec3 reflect(const Vec3& wo, const Vec3& n) {
+    return 2.0 * glm::dot(wo, n) * n - wo;
+}
 
 // An orthonormal basis around a unit normal (Duff et al. 2017, "Building an
 // Orthonormal Basis, Revisited"): continuous except at n.z = -1 exactly.

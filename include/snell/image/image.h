@@ -40,8 +40,9 @@ void writeImage(const std::string& path, const Image& image, const ImageMetadata
 
 // Writes `channelNames.size()` float channels a pixel (row-major from the top-left) to an
 // EXR, through a temporary file and a rename like writeImage; for data beyond RGB.
-void writeExrChannels(const std::string& path, int width, int height, const std::vector<std::string>& channelNames,
-                      const std::vector<float>& data, const ImageMetadata& metadata = {});
+void writeExrChannels(const std::string& path, int width, int height,
+                      const std::vector<std::string>& channelNames, const std::vector<float>& data,
+                      const ImageMetadata& metadata = {});
 
 // Reads any format OpenImageIO reads, as linear float RGB (PNG/JPEG are decoded from sRGB).
 Image readImage(const std::string& path, ImageMetadata* metadata = nullptr);

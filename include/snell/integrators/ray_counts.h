@@ -7,7 +7,8 @@ namespace snell {
 
 enum class RayKind { Primary, Shadow, Reflection, Refraction };
 inline constexpr int kRayKinds = 4;
-inline constexpr const char* kRayKindNames[kRayKinds] = {"primary", "shadow", "reflection", "refraction"};
+inline constexpr const char* kRayKindNames[kRayKinds] = {"primary", "shadow", "reflection",
+                                                         "refraction"};
 
 struct RayCounts {
     std::array<std::uint64_t, kRayKinds> byKind{};

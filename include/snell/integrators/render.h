@@ -12,9 +12,9 @@
 namespace snell {
 
 struct RenderOptions {
-    int threads = 0;          // 0: all hardware threads
-    std::uint64_t seed = 0;   // keys the pixel jitter
-    bool recordRays = false;  // keep every ray for `snell bench`
+    int threads = 0;            // 0: all hardware threads
+    std::uint64_t seed = 0;     // keys the pixel jitter
+    bool recordRays = false;    // keep every ray for `snell bench`
     bool timeRayKinds = false;  // measure time by ray kind (`snell bench`)
     // Called from worker threads as tiles finish, with the fraction done in [0, 1].
     std::function<void(double)> progress;
@@ -29,7 +29,8 @@ struct RenderResult {
     std::array<std::uint64_t, kRayKinds> ticksByKind{};  // when RenderOptions::timeRayKinds
 };
 
-RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& plan, const RenderOptions& options);
+RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& plan,
+                           const RenderOptions& options);
 
 // Film position of sample `index` of `count` inside pixel (x, y): the pixel centre for
 // one sample, jittered strata otherwise (a k x k grid when count = k^2, else N-rooks).

@@ -17,6 +17,8 @@ Color reflectDirect(ReflectionModel model, const Material& material, const Vec3&
                     const Vec3& wi, const Color& incident);
 
 // The ambient term Ka * Ia (both models).
-inline Color reflectAmbient(const Material& material, const Color& ambient) { return material.ka * ambient; }
+inline Color reflectAmbient(const Material& material, const Color& ambient) {
+    return material.ka * ambient;
+}
 
 }  // namespace snell

@@ -20,7 +20,7 @@ constexpr std::uint64_t mix64(std::uint64_t x) {
 
 // The stream of one (pixel, sample): next() walks the dimensions 0, 1, 2, ...
 class SampleStream {
-public:
+  public:
     SampleStream(std::uint64_t seed, std::uint64_t pixelIndex, std::uint64_t sampleIndex)
         : key_(mix64(mix64(mix64(seed + 0x9e3779b97f4a7c15ULL) ^ pixelIndex) ^ sampleIndex)) {}
 
@@ -29,7 +29,7 @@ public:
     std::uint64_t nextBits() { return mix64(key_ ^ mix64(++dimension_)); }
     std::uint64_t dimension() const { return dimension_; }
 
-private:
+  private:
     std::uint64_t key_;
     std::uint64_t dimension_ = 0;
 };

@@ -7,7 +7,9 @@ namespace snell {
 
 // Cosine-weighted hemisphere around +z (Malley's method); pdf = cos(theta) / pi.
 Vec3 sampleCosineHemisphere(const Vec2& u);
-inline double cosineHemispherePdf(double cosTheta) { return cosTheta > 0.0 ? cosTheta * kInvPi : 0.0; }
+inline double cosineHemispherePdf(double cosTheta) {
+    return cosTheta > 0.0 ? cosTheta * kInvPi : 0.0;
+}
 
 // Uniform sphere; pdf = 1 / (4 pi).
 Vec3 sampleUniformSphere(const Vec2& u);

@@ -25,7 +25,7 @@ struct Plan {
     bool emission = false;          // some material emits
     bool monteCarlo = false;        // some material in use is stochastic (rough glass, milk glass)
     int lightsByType[4] = {0, 0, 0, 0};  // indexed by LightType
-    std::vector<Stage> stages;      // the above, with reasons, in pipeline order
+    std::vector<Stage> stages;           // the above, with reasons, in pipeline order
 };
 
 Plan makePlan(const Scene& scene);

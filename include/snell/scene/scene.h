@@ -14,13 +14,13 @@ namespace snell {
 
 // Camera: a pinhole looking from `position` toward `target`.
 struct Camera {
-    Vec3 position{0.0, 1.0, 6.0};  // eye point, metres
-    Vec3 target{0.0, 1.0, 0.0};    // point looked at, metres
-    Vec3 up{0.0, 1.0, 0.0};        // approximate up direction (orthogonalised)
+    Vec3 position{0.0, 1.0, 6.0};        // eye point, metres
+    Vec3 target{0.0, 1.0, 0.0};          // point looked at, metres
+    Vec3 up{0.0, 1.0, 0.0};              // approximate up direction (orthogonalised)
     double verticalFov = radians(40.0);  // full vertical field of view, radians
-    int width = 640;               // image width, pixels
-    int height = 480;              // image height, pixels
-    int samplesPerPixel = 1;       // stratified jittered samples per pixel (1 = pixel centre)
+    int width = 640;                     // image width, pixels
+    int height = 480;                    // image height, pixels
+    int samplesPerPixel = 1;             // stratified jittered samples per pixel (1 = pixel centre)
 };
 
 // How direct light is turned into reflected light (DESIGN.md, "Reflection models").
@@ -45,13 +45,13 @@ enum class MaterialType {
 struct Material {
     std::string name;
     MaterialType type = MaterialType::Opaque;
-    Color ka{0.1};        // ambient reflectance, RGB in [0, 1]
-    Color kd{0.7};        // diffuse reflectance, RGB in [0, 1] (rho of the physical model)
-    double ks = 0.0;      // specular reflectance, scalar in [0, 1]
-    double exponent = 32.0;  // Phong exponent n, >= 0
-    Color kr{0.0};        // ideal mirror reflectance, RGB in [0, 1]
-    Color emission{0.0};  // emitted radiance, W/(sr m^2) per channel
-    double ior = 1.5;     // dielectric: index of refraction inside the object
+    Color ka{0.1};             // ambient reflectance, RGB in [0, 1]
+    Color kd{0.7};             // diffuse reflectance, RGB in [0, 1] (rho of the physical model)
+    double ks = 0.0;           // specular reflectance, scalar in [0, 1]
+    double exponent = 32.0;    // Phong exponent n, >= 0
+    Color kr{0.0};             // ideal mirror reflectance, RGB in [0, 1]
+    Color emission{0.0};       // emitted radiance, W/(sr m^2) per channel
+    double ior = 1.5;          // dielectric: index of refraction inside the object
     Color transmittance{1.0};  // dielectric: colour multiplying refracted light, [0, 1]
     bool shadowTransmission = false;  // dielectric: let shadow rays pass, tinted, unrefracted
     double roughness = 0.3;  // rough dielectric: user-facing roughness in [0, 1]; GGX alpha = r^2
@@ -79,14 +79,14 @@ struct Light {
     // Ambient: Ia (radiance-like, unitless in the lecture model). Point and spot: radiant
     // intensity I, W/sr. Distant: irradiance E, W/m^2 perpendicular to the beam. RGB.
     Color intensity{1.0};
-    Vec3 position{0.0, 5.0, 0.0};     // point and spot, metres
-    Vec3 direction{0.0, -1.0, 0.0};   // spot axis / way a distant light travels (unit)
-    double cutoff = radians(30.0);    // spot half-angle of the cone, radians, (0, pi/2]
-    double falloffExponent = 1.0;     // spot p in cos^p(theta), lecture rule
+    Vec3 position{0.0, 5.0, 0.0};    // point and spot, metres
+    Vec3 direction{0.0, -1.0, 0.0};  // spot axis / way a distant light travels (unit)
+    double cutoff = radians(30.0);   // spot half-angle of the cone, radians, (0, pi/2]
+    double falloffExponent = 1.0;    // spot p in cos^p(theta), lecture rule
     SpotFalloff falloff = SpotFalloff::Lecture;
-    double innerCone = 0.0;           // spot inner half-angle for the glTF rule, radians
+    double innerCone = 0.0;  // spot inner half-angle for the glTF rule, radians
     Attenuation attenuation = Attenuation::InverseSquare;
-    double lectureK = 1.0;            // K of 1/(r + K), metres
+    double lectureK = 1.0;  // K of 1/(r + K), metres
 };
 
 enum class ShapeType { Sphere, Box, Quad, Mesh };
@@ -140,7 +140,7 @@ struct Scene {
     std::string source;  // file name, or "<default>"
     Camera camera;
     ReflectionModel model = ReflectionModel::Lecture;
-    Color background{0.0};  // radiance of rays that escape, RGB
+    Color background{0.0};    // radiance of rays that escape, RGB
     double outsideIor = 1.0;  // index of the medium around every object
     TraceLimits limits;
     std::vector<Material> materials;

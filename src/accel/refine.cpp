@@ -76,10 +76,6 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
         case ShapeType::Sphere: {
             s.ng = glm::normalize(s.p - object.sphere.center);
             s.ns = s.ng;
-            const double theta = std::acos(std::clamp(s.ng.y, -1.0, 1.0));
-            double phi = std::atan2(-s.ng.z, s.ng.x);
-            if (phi < 0.0) phi += 2.0 * kPi;
-            s.uv = {phi / (2.0 * kPi), 1.0 - theta / kPi};  // as tessellateSphere
             s.featureSize = object.sphere.radius;
             break;
         }
@@ -87,11 +83,6 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
             const int face = hit.primitive / 2;
             s.ng = boxFaceNormal(object.box, face);
             s.ns = s.ng;
-            const int axis = face / 2;
-            const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
-            const Vec3 local = s.p - object.box.center;
-            s.uv = {0.5 + 0.5 * glm::dot(local, object.box.axes[ua]) / object.box.halfExtents[ua],
-                    0.5 + 0.5 * glm::dot(local, object.box.axes[va]) / object.box.halfExtents[va]};
             s.featureSize = 2.0 * std::max({object.box.halfExtents.x, object.box.halfExtents.y,
                                             object.box.halfExtents.z});
             break;
@@ -100,9 +91,6 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
             const Quad& q = object.quad;
             s.ng = glm::normalize(glm::cross(q.edgeU, q.edgeV));
             s.ns = s.ng;
-            const Vec3 local = s.p - q.corner;
-            s.uv = {glm::dot(local, q.edgeU) / glm::dot(q.edgeU, q.edgeU),
-                    glm::dot(local, q.edgeV) / glm::dot(q.edgeV, q.edgeV)};
             s.featureSize = std::max(glm::length(q.edgeU), glm::length(q.edgeV));
             break;
         }
@@ -136,15 +124,44 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
             } else {
                 s.ns = s.ng;
             }
-            if (!m.uvs.empty())
-                s.uv = b0 * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
-            else
-                s.uv = {b1, b2};
+            s.barycentric = {b1, b2};
             s.featureSize = std::max({glm::length(e1), glm::length(e2), glm::length(v2 - v1)});
             break;
         }
     }
     return s;
+}
+
+Vec2 surfaceUv(const Object& object, const SurfaceHit& hit) {
+    switch (object.shape) {
+        case ShapeType::Sphere: {  // as tessellateSphere
+            const double theta = std::acos(std::clamp(hit.ng.y, -1.0, 1.0));
+            double phi = std::atan2(-hit.ng.z, hit.ng.x);
+            if (phi < 0.0) phi += 2.0 * kPi;
+            return {phi / (2.0 * kPi), 1.0 - theta / kPi};
+        }
+        case ShapeType::Box: {
+            const int axis = hit.primitive / 4;
+            const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+            const Vec3 local = hit.p - object.box.center;
+            return {0.5 + 0.5 * glm::dot(local, object.box.axes[ua]) / object.box.halfExtents[ua],
+                    0.5 + 0.5 * glm::dot(local, object.box.axes[va]) / object.box.halfExtents[va]};
+        }
+        case ShapeType::Quad: {
+            const Quad& q = object.quad;
+            const Vec3 local = hit.p - q.corner;
+            return {glm::dot(local, q.edgeU) / glm::dot(q.edgeU, q.edgeU),
+                    glm::dot(local, q.edgeV) / glm::dot(q.edgeV, q.edgeV)};
+        }
+        case ShapeType::Mesh: {
+            const Mesh& m = object.mesh;
+            if (m.uvs.empty()) return hit.barycentric;
+            const glm::uvec3 tri = m.triangles[static_cast<std::size_t>(hit.primitive)];
+            const double b1 = hit.barycentric.x, b2 = hit.barycentric.y;
+            return (1.0 - b1 - b2) * m.uvs[tri.x] + b1 * m.uvs[tri.y] + b2 * m.uvs[tri.z];
+        }
+    }
+    return {0.0, 0.0};
 }
 
 }  // namespace snell

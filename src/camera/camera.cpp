@@ -10,13 +10,9 @@ PinholeCamera::PinholeCamera(const Camera& camera)
       tanHalfFovY(std::tan(0.5 * camera.verticalFov)),
       aspect(static_cast<double>(camera.width) / camera.height),
       width(camera.width),
-      height(camera.height) {}
-
-Vec3 PinholeCamera::rayDirection(double x, double y) const {
-    const double cx = (2.0 * x / width - 1.0) * tanHalfFovY * aspect;
-    const double cy = (1.0 - 2.0 * y / height) * tanHalfFovY;
-    return glm::normalize(forward + cx * right + cy * up);
-}
+      height(camera.height),
+      filmToCameraX(2.0 * tanHalfFovY * aspect / camera.width),
+      filmToCameraY(2.0 * tanHalfFovY / camera.height) {}
 
 Mat4 PinholeCamera::viewFromWorld() const {
     Mat4 m(1.0);

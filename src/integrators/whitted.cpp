@@ -226,12 +226,13 @@ Color WhittedIntegrator::directLight(const SurfaceHit& hit, const Material& mate
     Vec3 shadowPoint = hit.p;
     if (smooth && options_.terminatorFix && glm::dot(hit.pSmooth - hit.p, sideNormal) > 0.0)
         shadowPoint = hit.pSmooth;
+    // Offset toward the shaded side, whichever way a light lies from the flat triangle: one
+    // origin serves every shadow ray of this point.
+    const Vec3 o = accel_.spawnOrigin(shadowPoint, sideNormal, sideNormal, hit.featureSize);
     for (const Light* light : directLights_) {
         const auto sample = illuminate(*light, hit.p);
         if (!sample || glm::dot(sample->wi, n) <= 0.0) continue;
         if (!smooth && glm::dot(sample->wi, sideNormal) <= 0.0) continue;
-        // Offset toward the shaded side, whichever way the light lies from the flat triangle.
-        const Vec3 o = accel_.spawnOrigin(shadowPoint, sideNormal, sideNormal, hit.featureSize);
         // The distance from the surface point, not the offset origin: they differ by the
         // spawn offset, far below anything that could stand between them and the light.
         const Color T = transmission(o, sample->wi, sample->distance, context);

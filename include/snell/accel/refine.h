@@ -9,11 +9,11 @@
 namespace snell {
 
 struct SurfaceHit {
-    double t = 0.0;  // exact distance along the ray's unit direction
-    Vec3 p{0.0};     // hit point, world space
-    Vec3 ng{0.0};    // geometric normal, unit, pointing out of the object
-    Vec3 ns{0.0};    // shading normal (interpolated), unit, on the same side as ng
-    Vec2 uv{0.0};    // surface parameterisation in [0, 1]^2
+    double t = 0.0;         // exact distance along the ray's unit direction
+    Vec3 p{0.0};            // hit point, world space
+    Vec3 ng{0.0};           // geometric normal, unit, pointing out of the object
+    Vec3 ns{0.0};           // shading normal (interpolated), unit, on the same side as ng
+    Vec2 barycentric{0.0};  // meshes: (b1, b2) of the exact hit point in its triangle
     int object = -1;
     int primitive = 0;
     int material = 0;
@@ -31,5 +31,9 @@ double refineDistance(const Object& object, int primitive, const Vec3& origin, c
 
 // The exact hit of a ray whose Embree hit is `hit`.
 SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, const RayHit& hit);
+
+// The surface parameterisation at a hit, in [0, 1]^2: computed only where a texture needs
+// it (the sphere's costs an acos and an atan2), not for every hit.
+Vec2 surfaceUv(const Object& object, const SurfaceHit& hit);
 
 }  // namespace snell

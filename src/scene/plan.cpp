@@ -31,10 +31,14 @@ Plan makePlan(const Scene& scene) {
          geometry ? "Embree BVH over " + std::to_string(scene.objects.size()) + " objects"
                   : "no objects: every ray sees the background"});
     plan.antialiasing = scene.camera.samplesPerPixel > 1;
-    plan.stages.push_back({"antialiasing", plan.antialiasing,
-                           plan.antialiasing ? std::to_string(scene.camera.samplesPerPixel) +
-                                                   " stratified samples per pixel"
-                                             : "spp = 1: one ray through each pixel centre"});
+    const bool stochastic = geometry && plan.monteCarlo;  // every pixel is sampled anyway
+    plan.stages.push_back(
+        {"antialiasing", plan.antialiasing,
+         stochastic ? "up to " + std::to_string(scene.camera.samplesPerPixel) +
+                          " Monte Carlo samples per pixel, each jittered over the pixel"
+         : plan.antialiasing
+             ? std::to_string(scene.camera.samplesPerPixel) + " stratified samples per pixel"
+             : "spp = 1: one ray through each pixel centre"});
     plan.ambient = plan.lightsByType[static_cast<int>(LightType::Ambient)] > 0;
     plan.stages.push_back({"ambient", plan.ambient, plan.ambient ? "Ka * Ia" : "no ambient light"});
     plan.shadowRays = geometry && directLights > 0;

@@ -50,6 +50,25 @@ TEST(SceneLoader, TransformsApplyScaleThenRotationThenTranslation) {
     EXPECT_NEAR(box.axes[0].z, -1.0, 1e-15);  // +90 deg about y takes x to -z
 }
 
+// The bounds of an oriented box are the extremes of its 8 corners (here of its
+// tessellation); a sphere's are its centre -+ radius.
+TEST(SceneLoader, ObjectBoundsEncloseTheExactShapes) {
+    const Scene scene = parseScene(R"({"objects": [
+        {"type": "box", "size": [1, 2, 3], "transform": {"rotate": [10, 20, 30], "translate": [5, 6, 7]}},
+        {"type": "sphere", "center": [1, 2, 3], "radius": 0.5}]})",
+                                   "scene.json");
+    Bounds corners;
+    for (const Vec3& p : tessellateBox(scene.objects[0].box).positions) corners.grow(p);
+    const Bounds box = objectBounds(scene.objects[0]);
+    EXPECT_NEAR(glm::length(box.lo - corners.lo), 0.0, 1e-14);
+    EXPECT_NEAR(glm::length(box.hi - corners.hi), 0.0, 1e-14);
+    const Bounds sphere = objectBounds(scene.objects[1]);
+    EXPECT_EQ(sphere.lo, Vec3(0.5, 1.5, 2.5));
+    EXPECT_EQ(sphere.hi, Vec3(1.5, 2.5, 3.5));
+    EXPECT_TRUE(box.touches(box, 0.0));
+    EXPECT_FALSE(sphere.touches(box, 0.1));
+}
+
 TEST(SceneLoader, SyntaxErrorsGiveLineAndColumn) {
     EXPECT_EQ(errorOf("{\n  \"camera\": {\"fov\": 40,}\n}"),
               "scene.json:2:24: invalid JSON: syntax error while parsing object key - unexpected "

@@ -20,32 +20,11 @@ void reportEmbreeError(void*, RTCError code, const char* message) {
         "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : ""));
 }
 
-// Bounds of everything in the scene, to centre the float frame on it.
+// Centre of everything in the scene, to centre the float frame on it.
 Vec3 sceneCentre(const Scene& scene) {
-    Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
-    auto grow = [&](const Vec3& p) {
-        lo = glm::min(lo, p);
-        hi = glm::max(hi, p);
-    };
-    for (const Object& o : scene.objects) {
-        switch (o.shape) {
-            case ShapeType::Sphere:
-                grow(o.sphere.center - o.sphere.radius);
-                grow(o.sphere.center + o.sphere.radius);
-                break;
-            case ShapeType::Box:
-                for (const Vec3& p : tessellateBox(o.box).positions) grow(p);
-                break;
-            case ShapeType::Quad:
-                for (const Vec3& p : tessellateQuad(o.quad).positions) grow(p);
-                break;
-            case ShapeType::Mesh:
-                for (const Vec3& p : o.mesh.positions) grow(p);
-                break;
-        }
-    }
-    if (!(lo.x <= hi.x)) return Vec3(0.0);
-    return 0.5 * (lo + hi);
+    Bounds all;
+    for (const Object& o : scene.objects) all.grow(objectBounds(o));
+    return all.empty() ? Vec3(0.0) : 0.5 * (all.lo + all.hi);
 }
 
 // An intersect context that carries the objects a query must look through; its filter

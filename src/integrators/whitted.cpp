@@ -96,6 +96,26 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const Accel& accel, con
         ++dielectricObjects_;
         anyShadowTransmission_ |= m.shadowTransmission;
     }
+    // Coincident faces are within a few spawn offsets of each other; a margin of 1e-4 of
+    // the pair's size plus its distance from the BVH frame is far more than that.
+    touchesOtherDielectric_.assign(scene.objects.size(), false);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        if (!isDielectric(scene.materials[static_cast<std::size_t>(scene.objects[i].material)]))
+            continue;
+        const Bounds bi = objectBounds(scene.objects[i]);
+        for (std::size_t j = 0; j < scene.objects.size(); ++j) {
+            if (j == i ||
+                !isDielectric(scene.materials[static_cast<std::size_t>(scene.objects[j].material)]))
+                continue;
+            Bounds pair = bi;
+            pair.grow(objectBounds(scene.objects[j]));
+            const double scale = glm::length(pair.hi - pair.lo) +
+                                 glm::length(glm::max(glm::abs(pair.lo - accel.frameOrigin()),
+                                                      glm::abs(pair.hi - accel.frameOrigin())));
+            if (bi.touches(objectBounds(scene.objects[j]), 1e-4 * scale))
+                touchesOtherDielectric_[i] = true;
+        }
+    }
     cameraMedia_ = mediaAt(scene.camera.position);
 }
 
@@ -300,7 +320,8 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
         }
     };
     cross(hit, true);
-    if (options_.mergeCoincidentFaces && dielectricObjects_ > 1) {
+    if (options_.mergeCoincidentFaces &&
+        touchesOtherDielectric_[static_cast<std::size_t>(hit.object)]) {
         // Another dielectric face within the ray offset of this one is the same interface:
         // glass resting on water is one glass-water face, not glass-air then air-water.
         std::array<int, kMaxCoincidentFaces + 1> ignore{hit.object};

@@ -48,6 +48,32 @@ const char* toString(Attenuation a) {
     return "?";
 }
 
+Bounds objectBounds(const Object& object) {
+    Bounds b;
+    switch (object.shape) {
+        case ShapeType::Sphere:
+            b.grow(object.sphere.center - object.sphere.radius);
+            b.grow(object.sphere.center + object.sphere.radius);
+            break;
+        case ShapeType::Box: {
+            // Half-widths of an oriented box along the world axes: sum of |axis_i| * h_i.
+            const Box& box = object.box;
+            Vec3 reach(0.0);
+            for (int i = 0; i < 3; ++i) reach += glm::abs(box.axes[i]) * box.halfExtents[i];
+            b.grow(box.center - reach);
+            b.grow(box.center + reach);
+            break;
+        }
+        case ShapeType::Quad:
+            for (const Vec3& p : tessellateQuad(object.quad).positions) b.grow(p);
+            break;
+        case ShapeType::Mesh:
+            for (const Vec3& p : object.mesh.positions) b.grow(p);
+            break;
+    }
+    return b;
+}
+
 Mesh tessellateSphere(const Sphere& sphere, int rings, int segments) {
     SNELL_CHECK(rings >= 2 && segments >= 3);
     Mesh mesh;

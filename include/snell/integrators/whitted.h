@@ -143,6 +143,9 @@ class WhittedIntegrator {
     Color ambient_;
     std::vector<const Light*> directLights_;
     int dielectricObjects_ = 0;
+    // Per object: a dielectric whose bounds touch another dielectric's, so that a hit on it
+    // may be a coincident face of two media (only those are probed for a second face).
+    std::vector<bool> touchesOtherDielectric_;
     bool anyShadowTransmission_ = false;
     MediumStack cameraMedia_;
 };

@@ -5,6 +5,7 @@
 // comparable pixel for pixel. Units: metres; angles are stored in radians (scene
 // files use degrees); colours are linear Rec.709 RGB. docs/scene-format.md lists
 // every key of the file format with its default and unit.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -147,6 +148,29 @@ struct Scene {
     std::vector<Object> objects;
     std::vector<Light> lights;
 };
+
+// An axis-aligned box in world space, metres.
+struct Bounds {
+    Vec3 lo{std::numeric_limits<double>::infinity()};
+    Vec3 hi{-std::numeric_limits<double>::infinity()};
+
+    void grow(const Vec3& p) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    void grow(const Bounds& b) {
+        lo = glm::min(lo, b.lo);
+        hi = glm::max(hi, b.hi);
+    }
+    bool empty() const { return !(lo.x <= hi.x); }
+    // Whether the two boxes overlap or lie within `margin` of each other.
+    bool touches(const Bounds& b, double margin) const {
+        return lo.x <= b.hi.x + margin && b.lo.x <= hi.x + margin && lo.y <= b.hi.y + margin &&
+               b.lo.y <= hi.y + margin && lo.z <= b.hi.z + margin && b.lo.z <= hi.z + margin;
+    }
+};
+
+Bounds objectBounds(const Object& object);
 
 const char* toString(LightType);
 const char* toString(ShapeType);

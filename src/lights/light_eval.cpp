@@ -39,7 +39,7 @@ std::optional<LightSample> illuminate(const Light& light, const Vec3& p) {
             const Vec3 toLight = light.position - p;
             const double r = glm::length(toLight);
             if (!(r > 0.0)) return std::nullopt;
-            const Vec3 wi = toLight / r;
+            const Vec3 wi = toLight * (1.0 / r);  // one division, not three
             double factor = attenuationFactor(light, r);
             if (light.type == LightType::Spot)
                 factor *= spotConeFactor(light, glm::dot(-wi, light.direction));

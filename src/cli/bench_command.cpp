@@ -119,19 +119,12 @@ Command addBenchCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand("bench",
                                        "Trace the same rays through the full pipeline and through "
                                        "raw Embree; print Mrays/s by ray kind");
-    sub->add_option("scene", args->scene,
-                    "Scene file (snell JSON); omit for the built-in default scene");
-    sub->add_option("--width", args->width, "Image width in pixels")
-        ->capture_default_str()
-        ->check(CLI::Range(1, 16384));
-    sub->add_option("--height", args->height, "Image height in pixels")
-        ->capture_default_str()
-        ->check(CLI::Range(1, 16384));
+    addSceneArgument(sub, args->scene);
+    addSizeOptions(sub, args->width, args->height, "Image", true);
     sub->add_option("--spp", args->spp, "Samples per pixel")
         ->capture_default_str()
         ->check(CLI::Range(1, 1 << 16));
-    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024));
+    addThreadsOption(sub, args->threads);
     sub->add_option("--repeats", args->repeats, "Runs of each measurement; the best is reported")
         ->capture_default_str()
         ->check(CLI::Range(1, 100));

@@ -250,18 +250,13 @@ Command addCompareShadingCommand(CLI::App& app) {
         "compare-shading",
         "Render flat, Gouraud, Phong (rasterizer) and the ray tracer side by side, labelled, "
         "plus |Phong - ray traced|");
-    sub->add_option("scene", args->scene,
-                    "Scene file (snell JSON); omit for the built-in default scene");
+    addSceneArgument(sub, args->scene);
     sub->add_option("-o,--output", args->output,
                     "Output figure (.png or .exr); the raw difference goes beside it "
                     "as <name>-phong-vs-traced.exr")
         ->capture_default_str();
-    sub->add_option("--width", args->width, "Width of each panel (overrides the scene)")
-        ->check(CLI::Range(1, 16384));
-    sub->add_option("--height", args->height, "Height of each panel (overrides the scene)")
-        ->check(CLI::Range(1, 16384));
-    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024));
+    addSizeOptions(sub, args->width, args->height, "Panel", false);
+    addThreadsOption(sub, args->threads);
     sub->add_option("--diff-gain", args->diffGain, "Gain of the difference panel")
         ->capture_default_str();
     sub->add_option("--profile-row", args->profileRow,
@@ -279,16 +274,9 @@ Command addRasterBenchCommand(CLI::App& app) {
         "raster-bench",
         "Time raster frames (ms/frame, triangles/s, with and without shadow maps) against the ray "
         "tracer on the same scene");
-    sub->add_option("scene", args->scene,
-                    "Scene file (snell JSON); omit for the built-in default scene");
-    sub->add_option("--width", args->width, "Image width in pixels")
-        ->capture_default_str()
-        ->check(CLI::Range(1, 16384));
-    sub->add_option("--height", args->height, "Image height in pixels")
-        ->capture_default_str()
-        ->check(CLI::Range(1, 16384));
-    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024));
+    addSceneArgument(sub, args->scene);
+    addSizeOptions(sub, args->width, args->height, "Image", true);
+    addThreadsOption(sub, args->threads);
     sub->add_option("--repeats", args->repeats, "Frames timed; the best is reported")
         ->capture_default_str()
         ->check(CLI::Range(1, 100));

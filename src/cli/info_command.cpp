@@ -12,8 +12,7 @@ Command addInfoCommand(CLI::App& app) {
     auto scenePath = std::make_shared<std::string>();
     CLI::App* sub = app.add_subcommand(
         "info", "Print a scene's objects, lights, materials and which stages will run");
-    sub->add_option("scene", *scenePath,
-                    "Scene file (snell JSON); omit for the built-in default scene");
+    addSceneArgument(sub, *scenePath);
     return [scenePath] {
         const Scene scene = loadSceneOrDefault(*scenePath);
         printPlan(std::cout, scene, makePlan(scene));

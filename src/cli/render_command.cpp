@@ -222,19 +222,14 @@ Command addRenderCommand(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
     CLI::App* sub = app.add_subcommand(
         "render", "Render a scene (or the built-in default scene) to PNG or EXR");
-    sub->add_option("scene", args->scene,
-                    "Scene file (snell JSON); omit for the built-in default scene");
+    addSceneArgument(sub, args->scene);
     sub->add_option("-o,--output", args->output,
                     "Output image: .png (sRGB 8-bit) or .exr (linear float32)")
         ->capture_default_str();
-    sub->add_option("--width", args->width, "Image width in pixels (overrides the scene)")
-        ->check(CLI::Range(1, 16384));
-    sub->add_option("--height", args->height, "Image height in pixels (overrides the scene)")
-        ->check(CLI::Range(1, 16384));
+    addSizeOptions(sub, args->width, args->height, "Image", false);
     sub->add_option("--spp", args->spp, "Samples per pixel (overrides the scene)")
         ->check(CLI::Range(1, 1 << 16));
-    sub->add_option("--threads", args->threads, "Worker threads (0: all cores)")
-        ->check(CLI::Range(0, 1024));
+    addThreadsOption(sub, args->threads);
     sub->add_option("--seed", args->seed, "Seed of the pixel jitter")->capture_default_str();
     CLI::Option* mode =
         sub->add_option(

@@ -8,4 +8,27 @@ Scene loadSceneOrDefault(const std::string& path) {
     return path.empty() ? defaultScene() : loadScene(path);
 }
 
+void addSceneArgument(CLI::App* command, std::string& scene) {
+    command->add_option("scene", scene,
+                        "Scene file (snell JSON); omit for the built-in default scene");
+}
+
+void addSizeOptions(CLI::App* command, int& width, int& height, const std::string& what,
+                    bool showDefaults) {
+    const std::string suffix = showDefaults ? " in pixels" : " in pixels (overrides the scene)";
+    CLI::Option* w = command->add_option("--width", width, what + " width" + suffix)
+                         ->check(CLI::Range(1, 16384));
+    CLI::Option* h = command->add_option("--height", height, what + " height" + suffix)
+                         ->check(CLI::Range(1, 16384));
+    if (showDefaults) {
+        w->capture_default_str();
+        h->capture_default_str();
+    }
+}
+
+void addThreadsOption(CLI::App* command, int& threads) {
+    command->add_option("--threads", threads, "Worker threads (0: all cores)")
+        ->check(CLI::Range(0, 1024));
+}
+
 }  // namespace snell::cli

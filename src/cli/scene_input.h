@@ -1,5 +1,8 @@
 #pragma once
-// The scene a command works on: a file, or the built-in default scene.
+// What several commands take alike: the scene (a file, or the built-in default scene),
+// the image size and the thread count.
+#include <CLI/CLI.hpp>
+
 #include <string>
 
 #include "snell/scene/scene.h"
@@ -8,5 +11,13 @@ namespace snell::cli {
 
 // Loads `path`, or the default scene when it is empty.
 Scene loadSceneOrDefault(const std::string& path);
+
+// The optional SCENE positional.
+void addSceneArgument(CLI::App* command, std::string& scene);
+// --width and --height in pixels, described as `what` ("Image", "Panel", ...).
+void addSizeOptions(CLI::App* command, int& width, int& height, const std::string& what,
+                    bool showDefaults);
+// --threads (0: all cores).
+void addThreadsOption(CLI::App* command, int& threads);
 
 }  // namespace snell::cli

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "oiio_metadata.h"
 #include "snell/core/error.h"
 
 namespace snell {
@@ -148,12 +149,7 @@ Film readFilm(const std::string& path, ImageMetadata* metadata) {
                             "corrupt film: a sample count is not a whole number");
         p.n = static_cast<std::uint32_t>(n);
     }
-    if (metadata) {
-        for (const auto& attribute : spec.extra_attribs)
-            if (attribute.type() == OIIO::TypeDesc::STRING)
-                metadata->attributes.emplace_back(attribute.name().string(),
-                                                  attribute.get_string());
-    }
+    appendStringAttributes(spec, metadata);
     in->close();
     return film;
 }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "oiio_metadata.h"
 #include "snell/core/error.h"
 
 namespace snell {
@@ -139,12 +140,7 @@ Image readImage(const std::string& path, ImageMetadata* metadata) {
             image.pixels[3 * p + c] = encodedSrgb ? static_cast<float>(srgbDecode(v)) : v;
         }
     }
-    if (metadata) {
-        for (const auto& attribute : spec.extra_attribs)
-            if (attribute.type() == OIIO::TypeDesc::STRING)
-                metadata->attributes.emplace_back(attribute.name().string(),
-                                                  attribute.get_string());
-    }
+    appendStringAttributes(spec, metadata);
     in->close();
     return image;
 }

@@ -75,6 +75,12 @@ TEST(SceneLoader, SyntaxErrorsGiveLineAndColumn) {
               "'}'; expected string literal");
 }
 
+// A number too large for a double is an error, not a crash (nlohmann's out_of_range).
+TEST(SceneLoader, OverflowingNumbersAreErrors) {
+    EXPECT_EQ(errorOf(R"({"camera": {"fov": 1e999}})"),
+              "scene.json: invalid JSON: number overflow parsing '1e999'");
+}
+
 TEST(SceneLoader, OutOfRangeValuesNameThePathAndPosition) {
     EXPECT_EQ(errorOf("{\"lights\": [{\"type\": \"point\"}, {\"type\": \"ambient\"},\n {\"type\": "
                       "\"spot\", \"cutoff\": -5}]}"),

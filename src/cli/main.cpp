@@ -37,5 +37,9 @@ int main(int argc, char** argv) {
     } catch (const snell::UserError& e) {
         std::fprintf(stderr, "snell: error: %s\n", e.what());
         return 1;
+    } catch (const std::exception& e) {
+        // Not the user's fault, but still one clear line and no core dump.
+        std::fprintf(stderr, "snell: internal error: %s\n", e.what());
+        return 2;
     }
 }

@@ -530,6 +530,13 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
         if (auto colon = what.rfind(": "); colon != std::string::npos)
             what = what.substr(colon + 2);
         throw UserError(SourceLocation{sourceName, "", p.line, p.column}, "invalid JSON: " + what);
+    } catch (const json::exception& e) {
+        // Not a syntax error but a value nlohmann cannot hold (e.g. 1e999 overflows a
+        // double); it gives no position.
+        std::string what = e.what();
+        if (auto bracket = what.find("] "); bracket != std::string::npos)
+            what = what.substr(bracket + 2);
+        throw UserError(SourceLocation{sourceName, "", 0, 0}, "invalid JSON: " + what);
     }
     context.locations = locateJsonValues(text);
     return readScene(root, context);

@@ -204,12 +204,15 @@ int runRender(const RenderArgs& args) {
     std::fprintf(
         stderr,
         "wrote %s (%dx%d, %d spp): %.3f s (BVH %.3f s), rays %llu (primary %llu, shadow %llu, "
-        "reflection %llu, refraction %llu), %.2f Mrays/s%s\n",
+        "reflection %llu, refraction %llu), %.2f Mrays/s, %llu total internal reflections, "
+        "%llu self-hits%s\n",
         args.output.c_str(), scene.camera.width, scene.camera.height, scene.camera.samplesPerPixel,
         result.seconds, accel.stats().buildSeconds, static_cast<unsigned long long>(c.total()),
         static_cast<unsigned long long>(c.byKind[0]), static_cast<unsigned long long>(c.byKind[1]),
         static_cast<unsigned long long>(c.byKind[2]), static_cast<unsigned long long>(c.byKind[3]),
         c.total() / result.seconds * 1e-6,
+        static_cast<unsigned long long>(result.totalInternalReflections),
+        static_cast<unsigned long long>(result.selfHits),
         result.nonFiniteSamples
             ? (", " + std::to_string(result.nonFiniteSamples) + " NaN/Inf samples dropped").c_str()
             : "");

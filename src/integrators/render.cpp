@@ -44,16 +44,16 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
 
     RenderResult result;
     result.image = Image(width, height);
-    std::vector<RayCounts> tileCounts(static_cast<std::size_t>(tileCount));
+    // One context per tile, summed in tile order afterwards: the totals do not depend on
+    // which thread ran which tile.
+    std::vector<TraceContext> tileContexts(static_cast<std::size_t>(tileCount));
     std::vector<std::uint64_t> tileNonFinite(static_cast<std::size_t>(tileCount), 0);
     std::vector<std::vector<RecordedRay>> tileRays(
         options.recordRays ? static_cast<std::size_t>(tileCount) : 0);
-    std::vector<std::array<std::uint64_t, kRayKinds>> tileTicks(
-        static_cast<std::size_t>(tileCount));
     std::atomic<int> tilesDone{0};
 
     auto renderTile = [&](int tile) {
-        TraceContext context;
+        TraceContext context;  // local while the tile runs: no false sharing between threads
         context.timed = options.timeRayKinds;
         if (options.recordRays) context.recorded = &tileRays[static_cast<std::size_t>(tile)];
         const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
@@ -75,8 +75,8 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                 result.image.set(x, y, kept > 0 ? sum / static_cast<double>(kept) : Color(0.0));
             }
         }
-        tileCounts[static_cast<std::size_t>(tile)] = context.counts;
-        tileTicks[static_cast<std::size_t>(tile)] = context.ticksByKind;
+        context.recorded = nullptr;
+        tileContexts[static_cast<std::size_t>(tile)] = context;
         const int done = ++tilesDone;
         if (options.progress) options.progress(static_cast<double>(done) / tileCount);
     };
@@ -91,11 +91,14 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
     });
 
     for (int t = 0; t < tileCount; ++t) {
-        result.counts += tileCounts[static_cast<std::size_t>(t)];
+        const TraceContext& context = tileContexts[static_cast<std::size_t>(t)];
+        result.counts += context.counts;
         result.nonFiniteSamples += tileNonFinite[static_cast<std::size_t>(t)];
+        result.selfHits += context.selfHits;
+        result.totalInternalReflections += context.totalInternalReflections;
         for (int k = 0; k < kRayKinds; ++k)
             result.ticksByKind[static_cast<std::size_t>(k)] +=
-                tileTicks[static_cast<std::size_t>(t)][static_cast<std::size_t>(k)];
+                context.ticksByKind[static_cast<std::size_t>(k)];
         if (options.recordRays)
             result.rays.insert(result.rays.end(), tileRays[static_cast<std::size_t>(t)].begin(),
                                tileRays[static_cast<std::size_t>(t)].end());

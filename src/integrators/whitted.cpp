@@ -187,8 +187,9 @@ bool WhittedIntegrator::isSelfHit(const Ray& ray, const SurfaceHit& hit) const {
         case ShapeType::Quad:
             return true;
         case ShapeType::Box:
-            if (ray.fromPrimitive / 2 == hit.primitive / 2) return true;
-            break;
+            // Only its own face: near an edge the ray may meet the next face within a few
+            // offsets, and that hit is real (the faces are flat and meet at right angles).
+            return ray.fromPrimitive / 2 == hit.primitive / 2;
         case ShapeType::Mesh:
             if (ray.fromPrimitive == hit.primitive) return true;
             break;

@@ -25,7 +25,9 @@ struct RenderResult {
     RayCounts counts;
     double seconds = 0.0;
     std::uint64_t nonFiniteSamples = 0;  // NaN/Inf samples dropped before the film
-    std::vector<RecordedRay> rays;       // when RenderOptions::recordRays, in tile order
+    std::uint64_t selfHits = 0;  // secondary rays that found the surface they left (speckles)
+    std::uint64_t totalInternalReflections = 0;
+    std::vector<RecordedRay> rays;  // when RenderOptions::recordRays, in tile order
     std::array<std::uint64_t, kRayKinds> ticksByKind{};  // when RenderOptions::timeRayKinds
 };
 

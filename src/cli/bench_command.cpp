@@ -103,11 +103,11 @@ int runBench(const BenchArgs& args) {
     getrusage(RUSAGE_SELF, &usage);
     const double peakBytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
     const std::size_t primitives = accel.stats().triangles + accel.stats().spheres;
-    std::printf(
-        "peak memory %.1f MB (%.0f bytes per primitive, recorded rays included); Embree geometry "
-        "buffers %.1f MB\n",
-        peakBytes * 1e-6, primitives ? peakBytes / primitives : 0.0,
-        accel.stats().geometryBytes * 1e-6);
+    // The recorded rays (for the raw replay) dominate the peak here; `snell render` alone
+    // measures what a scene costs. Per primitive only where geometry could dominate.
+    std::printf("peak memory %.1f MB, recorded rays included", peakBytes * 1e-6);
+    if (primitives >= 1000) std::printf(" (%.0f bytes per primitive)", peakBytes / primitives);
+    std::printf("; Embree geometry buffers %.1f MB\n", accel.stats().geometryBytes * 1e-6);
     std::printf("pipeline/raw ratio: %.3f\n", rawSeconds / pipelineSeconds);
     return 0;
 }

@@ -1,16 +1,27 @@
 #include "scene_input.h"
 
+#include <iostream>
+
+#include "snell/scene/gltf_loader.h"
 #include "snell/scene/scene_loader.h"
 
 namespace snell::cli {
 
 Scene loadSceneOrDefault(const std::string& path) {
-    return path.empty() ? defaultScene() : loadScene(path);
+    if (path.empty()) return defaultScene();
+    if (isGltfPath(path)) {  // .gltf / .glb: glTF 2.0 import (docs/gltf.md)
+        GltfImport imported = importGltfScene(path);
+        for (const std::string& w : imported.warnings)
+            std::cerr << "snell: warning: " << path << ": " << w << "\n";
+        return std::move(imported.scene);
+    }
+    return loadScene(path);
 }
 
 void addSceneArgument(CLI::App* command, std::string& scene) {
-    command->add_option("scene", scene,
-                        "Scene file (snell JSON); omit for the built-in default scene");
+    command->add_option(
+        "scene", scene,
+        "Scene file (snell JSON, or glTF 2.0 .gltf/.glb); omit for the built-in default scene");
 }
 
 void addSizeOptions(CLI::App* command, int& width, int& height, const std::string& what,

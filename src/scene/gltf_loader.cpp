@@ -1,0 +1,615 @@
+#include "snell/scene/gltf_loader.h"
+
+// Debian ships tinygltf as a shared library (libtinygltf.so), so the implementation is
+// not compiled here: no TINYGLTF_IMPLEMENTATION, just the declarations.
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <map>
+#include <set>
+
+#include "snell/core/error.h"
+
+namespace snell {
+
+namespace {
+
+// The default camera (no perspective camera in the file) looks along -z, pitched down.
+constexpr double kDefaultCameraPitchDegrees = 25.0;
+
+// Numbers in warnings: shortest round-trip-ish form (0.5, not 0.500000).
+std::string num(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", v);
+    return buffer;
+}
+
+std::string lowerExtension(const std::string& path) {
+    const auto slash = path.find_last_of("/\\");
+    const auto dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
+    std::string ext = path.substr(dot);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+// Textures are not supported yet: keep the encoded bytes undecoded (fast, and a PNG
+// snell never samples cannot fail the import).
+bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+               const unsigned char*, int, void*) {
+    return true;
+}
+
+std::string trimmed(std::string s) {
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+    return s;
+}
+
+// Everything one import shares.
+struct Importer {
+    std::string path;
+    tinygltf::Model model;
+    GltfImport out;
+    std::map<int, int> materialIndex;  // glTF material (-1: the default) -> Scene index
+    bool cameraFound = false;
+
+    [[noreturn]] void fail(const std::string& where, const std::string& message) const {
+        throw UserError(SourceLocation{path, where, 0, 0}, message);
+    }
+    void warn(const std::string& message) { out.warnings.push_back(message); }
+
+    // ---- accessors -------------------------------------------------------------------
+
+    // Reads accessor `index` as `count` x `components` doubles (normalised integers are
+    // mapped to [0, 1] or [-1, 1] as the glTF spec says; unnormalised ones kept as is).
+    std::vector<double> readAccessor(int index, int components, const std::string& what) {
+        const std::string where = "accessors[" + std::to_string(index) + "]";
+        if (index < 0 || index >= static_cast<int>(model.accessors.size()))
+            fail(what, "accessor " + std::to_string(index) + " does not exist");
+        const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
+        const int n = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+        if (n != components)
+            fail(where, what + ": expected " + std::to_string(components) +
+                            " components per element, got " + std::to_string(n));
+        if (a.sparse.isSparse) fail(where, what + ": sparse accessors are not supported");
+        const int componentSize =
+            tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+        if (componentSize <= 0) fail(where, what + ": unknown component type");
+        std::vector<double> values(a.count * static_cast<std::size_t>(components), 0.0);
+        if (a.bufferView < 0) return values;  // all zeros, by the spec
+        if (a.bufferView >= static_cast<int>(model.bufferViews.size()))
+            fail(where, what + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
+        const tinygltf::BufferView& view =
+            model.bufferViews[static_cast<std::size_t>(a.bufferView)];
+        if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
+            fail(where, what + ": buffer " + std::to_string(view.buffer) + " does not exist");
+        const std::vector<unsigned char>& data =
+            model.buffers[static_cast<std::size_t>(view.buffer)].data;
+        const int strideOrError = a.ByteStride(view);
+        if (strideOrError <= 0) fail(where, what + ": invalid byte stride");
+        const std::size_t stride = static_cast<std::size_t>(strideOrError);
+        const std::size_t element = static_cast<std::size_t>(componentSize * components);
+        const std::size_t start = view.byteOffset + a.byteOffset;
+        if (a.count > 0) {
+            const std::size_t end = start + stride * (a.count - 1) + element;
+            if (end > view.byteOffset + view.byteLength || end > data.size())
+                fail(where, what + ": reads past the end of its buffer view");
+        }
+        for (std::size_t i = 0; i < a.count; ++i) {
+            const unsigned char* p = data.data() + start + i * stride;
+            for (int c = 0; c < components; ++c) {
+                const unsigned char* q = p + c * componentSize;
+                double v = 0.0;
+                switch (a.componentType) {
+                    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+                        std::int8_t x;
+                        std::memcpy(&x, q, 1);
+                        v = a.normalized ? std::max(x / 127.0, -1.0) : x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
+                        std::uint8_t x;
+                        std::memcpy(&x, q, 1);
+                        v = a.normalized ? x / 255.0 : x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+                        std::int16_t x;
+                        std::memcpy(&x, q, 2);
+                        v = a.normalized ? std::max(x / 32767.0, -1.0) : x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                        std::uint16_t x;
+                        std::memcpy(&x, q, 2);
+                        v = a.normalized ? x / 65535.0 : x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_INT: {
+                        std::int32_t x;
+                        std::memcpy(&x, q, 4);
+                        v = x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+                        std::uint32_t x;
+                        std::memcpy(&x, q, 4);
+                        v = a.normalized ? x / 4294967295.0 : x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+                        float x;
+                        std::memcpy(&x, q, 4);
+                        v = x;
+                        break;
+                    }
+                    case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+                        std::memcpy(&v, q, 8);
+                        break;
+                    }
+                    default:
+                        fail(where, what + ": unknown component type");
+                }
+                if (!std::isfinite(v)) fail(where, what + ": value is not finite");
+                values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = v;
+            }
+        }
+        return values;
+    }
+
+    // ---- materials -------------------------------------------------------------------
+
+    static Color factor3(const std::vector<double>& v, Color fallback) {
+        return v.size() >= 3 ? Color(v[0], v[1], v[2]) : fallback;
+    }
+
+    static double extensionNumber(const tinygltf::ExtensionMap& extensions,
+                                  const std::string& extension, const std::string& key,
+                                  double fallback, bool* present = nullptr) {
+        const auto it = extensions.find(extension);
+        if (present) *present = it != extensions.end();
+        if (it == extensions.end() || !it->second.IsObject() || !it->second.Has(key))
+            return fallback;
+        const tinygltf::Value& v = it->second.Get(key);
+        return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+    }
+
+    static bool extensionHasTexture(const tinygltf::ExtensionMap& extensions,
+                                    const std::string& extension, const std::string& key) {
+        const auto it = extensions.find(extension);
+        return it != extensions.end() && it->second.IsObject() && it->second.Has(key);
+    }
+
+    Material convertMaterial(int index) {
+        const tinygltf::Material* g =
+            index >= 0 ? &model.materials[static_cast<std::size_t>(index)] : nullptr;
+        Material m;
+        const std::string label =
+            g ? (g->name.empty() ? "materials[" + std::to_string(index) + "]" : g->name)
+              : std::string("default");
+        m.name = g ? label : "default";
+        const Color base =
+            g ? factor3(g->pbrMetallicRoughness.baseColorFactor, Color(1.0)) : Color(1.0);
+        const double roughness =
+            std::clamp(g ? g->pbrMetallicRoughness.roughnessFactor : 1.0, 0.0, 1.0);
+        m.kd = glm::clamp(base, 0.0, 1.0);
+        m.ka = 0.1 * m.kd;
+        m.ks = 0.2 * (1.0 - roughness);
+        const double alpha = roughness * roughness;
+        m.exponent = alpha > 0.0 ? std::clamp(2.0 / (alpha * alpha) - 2.0, 1.0, 10000.0) : 10000.0;
+        if (!g) return m;
+
+        m.emission = glm::max(factor3(g->emissiveFactor, Color(0.0)), 0.0);
+        auto textureSlot = [&](int texture, const char* slot, const char* fallback) {
+            if (texture < 0) return;
+            warn("material \"" + label + "\": " + slot + " (texture " + std::to_string(texture) +
+                 ") ignored, snell does not support textures yet; " + fallback);
+        };
+        textureSlot(g->pbrMetallicRoughness.baseColorTexture.index, "baseColorTexture",
+                    "using baseColorFactor only");
+        textureSlot(g->pbrMetallicRoughness.metallicRoughnessTexture.index,
+                    "metallicRoughnessTexture", "using roughnessFactor only");
+        textureSlot(g->normalTexture.index, "normalTexture", "using the vertex normals");
+        textureSlot(g->occlusionTexture.index, "occlusionTexture", "no occlusion");
+        textureSlot(g->emissiveTexture.index, "emissiveTexture", "using emissiveFactor only");
+        if (g->pbrMetallicRoughness.metallicFactor > 0.0)
+            warn("material \"" + label + "\": metallicFactor " +
+                 num(g->pbrMetallicRoughness.metallicFactor) +
+                 " not modelled, rendered as a non-metal (diffuse + Phong lobe)");
+        if (g->alphaMode != "OPAQUE")
+            warn("material \"" + label + "\": alphaMode " + g->alphaMode +
+                 " not supported, rendered opaque");
+
+        bool hasTransmission = false;
+        const double transmission = extensionNumber(g->extensions, "KHR_materials_transmission",
+                                                    "transmissionFactor", 0.0, &hasTransmission);
+        if (extensionHasTexture(g->extensions, "KHR_materials_transmission", "transmissionTexture"))
+            warn("material \"" + label +
+                 "\": transmissionTexture ignored, snell does not support textures yet; using "
+                 "transmissionFactor only");
+        if (g->extensions.count("KHR_materials_volume"))
+            warn("material \"" + label +
+                 "\": KHR_materials_volume (thickness, attenuation) not supported, ignored");
+        if (transmission > 0.0) {
+            m.type = MaterialType::Dielectric;
+            m.ka = Color(0.0);
+            m.kd = Color(0.0);
+            m.transmittance = glm::clamp(base, 0.0, 1.0);
+            double ior = extensionNumber(g->extensions, "KHR_materials_ior", "ior", 1.5);
+            if (!(ior >= 1.0 && ior <= 100.0)) {
+                warn("material \"" + label + "\": ior " + num(ior) +
+                     " outside [1, 100], using 1.5");
+                ior = 1.5;
+            }
+            m.ior = ior;
+            if (transmission < 1.0)
+                warn("material \"" + label + "\": transmissionFactor " + num(transmission) +
+                     " rendered as a fully transmitting smooth dielectric");
+            if (roughness > 0.0)
+                warn("material \"" + label + "\": roughness " + num(roughness) +
+                     " of a transmissive material ignored, rendered as smooth glass");
+        } else if (hasTransmission) {
+            // transmissionFactor 0: an opaque material; nothing lost.
+        }
+        return m;
+    }
+
+    int sceneMaterial(int gltfIndex) {
+        if (gltfIndex >= static_cast<int>(model.materials.size()) || gltfIndex < -1)
+            fail("materials", "material " + std::to_string(gltfIndex) + " does not exist");
+        if (auto it = materialIndex.find(gltfIndex); it != materialIndex.end()) return it->second;
+        const int index = static_cast<int>(out.scene.materials.size());
+        out.scene.materials.push_back(convertMaterial(gltfIndex));
+        materialIndex[gltfIndex] = index;
+        return index;
+    }
+
+    // ---- nodes -----------------------------------------------------------------------
+
+    Mat4 localTransform(const tinygltf::Node& node, const std::string& where) const {
+        if (node.matrix.size() == 16) {
+            Mat4 m(1.0);
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    m[c][r] = node.matrix[static_cast<std::size_t>(4 * c + r)];
+            return m;
+        }
+        if (!node.matrix.empty()) fail(where + ".matrix", "expected 16 numbers");
+        Mat4 m(1.0);
+        if (node.translation.size() == 3)
+            m = glm::translate(m,
+                               Vec3(node.translation[0], node.translation[1], node.translation[2]));
+        if (node.rotation.size() == 4) {
+            // glTF stores [x, y, z, w]; glm's constructor takes (w, x, y, z).
+            glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+            const double len = glm::length(q);
+            if (!(len > 0.0)) fail(where + ".rotation", "the quaternion has zero length");
+            m = m * glm::mat4_cast(q / len);
+        }
+        if (node.scale.size() == 3)
+            m = glm::scale(m, Vec3(node.scale[0], node.scale[1], node.scale[2]));
+        return m;
+    }
+
+    void addPrimitive(const tinygltf::Mesh& mesh, int meshIndex, int primIndex, const Mat4& world,
+                      const std::string& nodeName) {
+        const tinygltf::Primitive& p = mesh.primitives[static_cast<std::size_t>(primIndex)];
+        const std::string meshLabel =
+            (mesh.name.empty() ? "meshes[" + std::to_string(meshIndex) + "]" : mesh.name);
+        const std::string where = "meshes[" + std::to_string(meshIndex) + "].primitives[" +
+                                  std::to_string(primIndex) + "]";
+        if (p.mode != TINYGLTF_MODE_TRIANGLES) {
+            static const char* names[] = {"POINTS",      "LINES",     "LINE_LOOP",
+                                          "LINE_STRIP",  "TRIANGLES", "TRIANGLE_STRIP",
+                                          "TRIANGLE_FAN"};
+            const std::string mode =
+                p.mode >= 0 && p.mode <= 6 ? names[p.mode] : std::to_string(p.mode);
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) + ": mode " +
+                 mode + " not supported (only TRIANGLES), skipped");
+            return;
+        }
+        const auto pos = p.attributes.find("POSITION");
+        if (pos == p.attributes.end()) {
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
+                 ": no POSITION attribute, skipped");
+            return;
+        }
+        if (p.attributes.count("COLOR_0"))
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
+                 ": vertex colours (COLOR_0) not supported, ignored");
+        if (!p.targets.empty())
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
+                 ": morph targets not supported, using the base shape");
+
+        Object object;
+        object.name = nodeName.empty() ? meshLabel : nodeName;
+        if (mesh.primitives.size() > 1) object.name += "#" + std::to_string(primIndex);
+        object.shape = ShapeType::Mesh;
+        Mesh& m = object.mesh;
+
+        const Mat3 linear(world);
+        const Mat3 normalMatrix = glm::transpose(glm::inverse(linear));
+        const std::vector<double> positions = readAccessor(pos->second, 3, where + ".POSITION");
+        const std::size_t vertexCount = positions.size() / 3;
+        m.positions.reserve(vertexCount);
+        for (std::size_t i = 0; i < vertexCount; ++i)
+            m.positions.push_back(Vec3(
+                world * Vec4(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2], 1.0)));
+        if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) {
+            const std::vector<double> normals = readAccessor(it->second, 3, where + ".NORMAL");
+            if (normals.size() != positions.size())
+                fail(where, "NORMAL and POSITION counts differ");
+            m.normals.reserve(vertexCount);
+            for (std::size_t i = 0; i < vertexCount; ++i) {
+                Vec3 n =
+                    normalMatrix * Vec3(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+                const double len = glm::length(n);
+                m.normals.push_back(len > 0.0 ? n / len : Vec3(0.0, 1.0, 0.0));
+            }
+        }
+        if (auto it = p.attributes.find("TEXCOORD_0"); it != p.attributes.end()) {
+            const std::vector<double> uvs = readAccessor(it->second, 2, where + ".TEXCOORD_0");
+            if (uvs.size() / 2 != vertexCount) fail(where, "TEXCOORD_0 and POSITION counts differ");
+            m.uvs.reserve(vertexCount);
+            for (std::size_t i = 0; i < vertexCount; ++i)
+                m.uvs.push_back(Vec2(uvs[2 * i], uvs[2 * i + 1]));
+        }
+        std::vector<std::uint64_t> indices;
+        if (p.indices >= 0) {
+            const std::vector<double> raw = readAccessor(p.indices, 1, where + ".indices");
+            indices.reserve(raw.size());
+            for (double v : raw) {
+                if (!(v >= 0.0 && v < static_cast<double>(vertexCount)))
+                    fail(where + ".indices", "index " + std::to_string(static_cast<long long>(v)) +
+                                                 " out of range (" + std::to_string(vertexCount) +
+                                                 " vertices)");
+                indices.push_back(static_cast<std::uint64_t>(v));
+            }
+        } else {
+            for (std::size_t i = 0; i < vertexCount; ++i) indices.push_back(i);
+        }
+        if (indices.size() % 3 != 0)
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) + ": " +
+                 std::to_string(indices.size()) + " indices, not a multiple of 3; the last " +
+                 std::to_string(indices.size() % 3) + " ignored");
+        // A mirroring transform (negative determinant) flips the winding; swap two corners
+        // so triangles stay counter-clockwise seen from outside.
+        const bool mirrored = glm::determinant(linear) < 0.0;
+        for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+            glm::uvec3 tri(static_cast<unsigned>(indices[t]), static_cast<unsigned>(indices[t + 1]),
+                           static_cast<unsigned>(indices[t + 2]));
+            if (mirrored) std::swap(tri.y, tri.z);
+            m.triangles.push_back(tri);
+        }
+        if (m.triangles.empty()) {
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
+                 ": no triangles, skipped");
+            return;
+        }
+        object.material = sceneMaterial(p.material);
+        out.scene.objects.push_back(std::move(object));
+    }
+
+    void addCamera(const tinygltf::Node& node, const Mat4& world) {
+        const tinygltf::Camera& c = model.cameras[static_cast<std::size_t>(node.camera)];
+        const std::string label =
+            c.name.empty() ? "cameras[" + std::to_string(node.camera) + "]" : c.name;
+        if (c.type != "perspective") {
+            warn("camera \"" + label + "\": " + c.type + " cameras not supported, skipped");
+            return;
+        }
+        if (cameraFound) return;  // the first perspective camera wins
+        cameraFound = true;
+        Camera& cam = out.scene.camera;
+        const Mat3 linear(world);
+        cam.position = Vec3(world * Vec4(0.0, 0.0, 0.0, 1.0));
+        const Vec3 forward = glm::normalize(linear * Vec3(0.0, 0.0, -1.0));
+        cam.target = cam.position + forward;
+        cam.up = glm::normalize(linear * Vec3(0.0, 1.0, 0.0));
+        if (!(c.perspective.yfov > 0.0 && c.perspective.yfov < kPi))
+            fail("cameras[" + std::to_string(node.camera) + "].perspective.yfov",
+                 "expected radians in (0, pi), got " + num(c.perspective.yfov));
+        cam.verticalFov = c.perspective.yfov;
+        cam.height = 480;
+        if (c.perspective.aspectRatio > 0.0)
+            cam.width = std::clamp(static_cast<int>(std::lround(480.0 * c.perspective.aspectRatio)),
+                                   1, 16384);
+    }
+
+    void addLight(const tinygltf::Node& node, const Mat4& world) {
+        const auto ext = node.extensions.find("KHR_lights_punctual");
+        if (ext == node.extensions.end() || !ext->second.IsObject() || !ext->second.Has("light"))
+            return;
+        const tinygltf::Value& v = ext->second.Get("light");
+        const int index = v.IsNumber() ? static_cast<int>(v.GetNumberAsDouble()) : -1;
+        if (index < 0 || index >= static_cast<int>(model.lights.size()))
+            fail("nodes", "KHR_lights_punctual light " + std::to_string(index) + " does not exist");
+        const tinygltf::Light& g = model.lights[static_cast<std::size_t>(index)];
+        Light l;
+        l.name = g.name.empty() ? "lights[" + std::to_string(index) + "]" : g.name;
+        const Color color = glm::max(factor3(g.color, Color(1.0)), 0.0);
+        l.intensity = color * std::max(g.intensity, 0.0);
+        const Mat3 linear(world);
+        l.position = Vec3(world * Vec4(0.0, 0.0, 0.0, 1.0));
+        const Vec3 axis = linear * Vec3(0.0, 0.0, -1.0);
+        l.direction = glm::length(axis) > 0.0 ? glm::normalize(axis) : Vec3(0.0, 0.0, -1.0);
+        l.attenuation = Attenuation::InverseSquare;
+        if (g.type == "point") {
+            l.type = LightType::Point;
+        } else if (g.type == "spot") {
+            l.type = LightType::Spot;
+            l.falloff = SpotFalloff::Gltf;
+            double outer = g.spot.outerConeAngle;
+            double inner = g.spot.innerConeAngle;
+            if (!(outer > 0.0 && outer <= kPi / 2)) {
+                warn("light \"" + l.name + "\": outerConeAngle " + num(outer) +
+                     " outside (0, pi/2], clamped");
+                outer = std::clamp(outer, 1e-3, kPi / 2);
+            }
+            if (!(inner >= 0.0 && inner < outer)) {
+                warn("light \"" + l.name + "\": innerConeAngle " + num(inner) +
+                     " not in [0, outerConeAngle), using 0");
+                inner = 0.0;
+            }
+            l.cutoff = outer;
+            l.innerCone = inner;
+        } else if (g.type == "directional") {
+            l.type = LightType::Distant;
+        } else {
+            warn("light \"" + l.name + "\": unknown type \"" + g.type + "\", skipped");
+            return;
+        }
+        if (g.range > 0.0)
+            warn("light \"" + l.name + "\": range " + num(g.range) +
+                 " m ignored, snell uses the inverse square law without a range");
+        out.scene.lights.push_back(l);
+    }
+
+    void visit(int nodeIndex, const Mat4& parent, std::set<int>& onPath) {
+        if (nodeIndex < 0 || nodeIndex >= static_cast<int>(model.nodes.size()))
+            fail("nodes", "node " + std::to_string(nodeIndex) + " does not exist");
+        if (!onPath.insert(nodeIndex).second)
+            fail("nodes[" + std::to_string(nodeIndex) + "]", "the node hierarchy has a cycle");
+        const std::string where = "nodes[" + std::to_string(nodeIndex) + "]";
+        const tinygltf::Node& node = model.nodes[static_cast<std::size_t>(nodeIndex)];
+        const Mat4 world = parent * localTransform(node, where);
+        if (node.mesh >= 0) {
+            if (node.mesh >= static_cast<int>(model.meshes.size()))
+                fail(where + ".mesh", "mesh " + std::to_string(node.mesh) + " does not exist");
+            if (node.skin >= 0)
+                warn("node \"" + node.name + "\": skin not supported, using the bind pose");
+            const tinygltf::Mesh& mesh = model.meshes[static_cast<std::size_t>(node.mesh)];
+            for (int i = 0; i < static_cast<int>(mesh.primitives.size()); ++i)
+                addPrimitive(mesh, node.mesh, i, world, node.name);
+        }
+        if (node.camera >= 0) {
+            if (node.camera >= static_cast<int>(model.cameras.size()))
+                fail(where + ".camera",
+                     "camera " + std::to_string(node.camera) + " does not exist");
+            addCamera(node, world);
+        }
+        addLight(node, world);
+        for (int child : node.children) visit(child, world, onPath);
+        onPath.erase(nodeIndex);
+    }
+
+    // A camera looking along -z at the bounds of everything, with the default fov.
+    void frameScene() {
+        Bounds b;
+        for (const Object& o : out.scene.objects) b.grow(objectBounds(o));
+        Camera& cam = out.scene.camera;
+        cam.width = 640;
+        cam.height = 480;
+        if (b.empty()) {
+            cam.position = Vec3(0.0, 0.0, 5.0);
+            cam.target = Vec3(0.0);
+            cam.up = Vec3(0.0, 1.0, 0.0);
+            return;
+        }
+        const Vec3 center = 0.5 * (b.lo + b.hi);
+        const double radius = std::max(0.5 * glm::length(b.hi - b.lo), 1e-6);
+        const double aspect = static_cast<double>(cam.width) / cam.height;
+        const double halfFov =
+            0.5 *
+            std::min(cam.verticalFov, 2.0 * std::atan(std::tan(0.5 * cam.verticalFov) * aspect));
+        const double distance = 1.1 * radius / std::sin(halfFov);
+        // Along -z, pitched down so a ground plane (common in glTF scenes) is not seen edge-on.
+        const double pitch = radians(kDefaultCameraPitchDegrees);
+        cam.position = center + distance * Vec3(0.0, std::sin(pitch), std::cos(pitch));
+        cam.target = center;
+        cam.up = Vec3(0.0, 1.0, 0.0);
+    }
+
+    void addDefaultLights() {
+        const Camera& cam = out.scene.camera;
+        const Vec3 forward = glm::normalize(cam.target - cam.position);
+        const Vec3 right = glm::normalize(glm::cross(forward, cam.up));
+        const Vec3 up = glm::cross(right, forward);
+        Light sun;
+        sun.name = "default distant";
+        sun.type = LightType::Distant;
+        // From above, a little left of and behind the camera.
+        sun.direction = glm::normalize(forward - 0.8 * up + 0.4 * right);
+        sun.intensity = Color(kPi);  // E = pi W/m^2: a white Lambertian face-on reads kd
+        Light ambient;
+        ambient.name = "default ambient";
+        ambient.type = LightType::Ambient;
+        ambient.intensity = Color(1.0);
+        out.scene.lights.push_back(sun);
+        out.scene.lights.push_back(ambient);
+        warn(
+            "no KHR_lights_punctual lights in the scene: added a distant light (irradiance pi "
+            "W/m^2 from above the camera) and an ambient light (Ia = 1)");
+    }
+
+    void run() {
+        tinygltf::TinyGLTF loader;
+        loader.SetImageLoader(skipImage, nullptr);
+        std::string err, gltfWarn;
+        const bool binary = lowerExtension(path) == ".glb";
+        const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &gltfWarn, path)
+                               : loader.LoadASCIIFromFile(&model, &err, &gltfWarn, path);
+        if (!ok) {
+            std::ifstream probe(path);
+            const std::string what = trimmed(err.empty() ? gltfWarn : err);
+            throw UserError(SourceLocation{path, "", 0, 0},
+                            std::string(probe ? "invalid glTF: " : "cannot open the glTF file: ") +
+                                (what.empty() ? "tinygltf gave no reason" : what));
+        }
+        if (!gltfWarn.empty()) warn("tinygltf: " + trimmed(gltfWarn));
+        static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_ior",
+                                                        "KHR_materials_transmission"};
+        for (const std::string& e : model.extensionsRequired)
+            if (!supported.count(e))
+                fail("extensionsRequired",
+                     "required extension " + e +
+                         " is not supported (supported: KHR_lights_punctual, KHR_materials_ior, "
+                         "KHR_materials_transmission)");
+        if (model.scenes.empty()) fail("scenes", "the file has no scene to render");
+        int sceneIndex = model.defaultScene;
+        if (sceneIndex < 0) sceneIndex = 0;
+        if (sceneIndex >= static_cast<int>(model.scenes.size()))
+            fail("scene", "scene " + std::to_string(sceneIndex) + " does not exist");
+        if (!model.animations.empty())
+            warn(std::to_string(model.animations.size()) +
+                 " animation(s) not supported, rendering the static pose");
+
+        Scene& scene = out.scene;
+        scene.source = path;
+        scene.model = ReflectionModel::Physical;  // glTF is PBR: radiometric units
+        std::set<int> onPath;
+        for (int root : model.scenes[static_cast<std::size_t>(sceneIndex)].nodes)
+            visit(root, Mat4(1.0), onPath);
+        if (scene.materials.empty()) sceneMaterial(-1);  // a scene always has a material
+        if (!cameraFound) frameScene();
+        if (scene.lights.empty()) addDefaultLights();
+    }
+};
+
+}  // namespace
+
+bool isGltfPath(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    return ext == ".gltf" || ext == ".glb";
+}
+
+GltfImport importGltfScene(const std::string& path) {
+    Importer importer;
+    importer.path = path;
+    importer.run();
+    return std::move(importer.out);
+}
+
+Scene loadGltfScene(const std::string& path) {
+    return importGltfScene(path).scene;
+}
+
+}  // namespace snell

@@ -119,6 +119,40 @@ TEST(GltfLoader, BoxHasTwelveTrianglesWithTheNodeMatrixApplied) {
         EXPECT_GT(glm::dot(p - scene.camera.position, forward), 0.0);
 }
 
+// Box's faces are flat (one normal per face vertex), so after any transform each
+// triangle's winding normal must equal its vertex normals: checks the inverse transpose
+// under a non-uniform scale, and the winding flip under a mirror.
+void expectWindingMatchesNormals(const Mesh& mesh) {
+    ASSERT_EQ(mesh.normals.size(), mesh.positions.size());
+    for (const glm::uvec3& t : mesh.triangles) {
+        const Vec3 n = glm::normalize(glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
+                                                 mesh.positions[t.z] - mesh.positions[t.x]));
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::dot(n, mesh.normals[t[k]]), 1.0, 1e-9);
+    }
+}
+
+TEST(GltfLoader, NormalsFollowNonUniformScaleAndMirrors) {
+    expectWindingMatchesNormals(loadGltfScene(kAssets + "Box/Box.gltf").objects.at(0).mesh);
+    for (const json& scale : {json{2.0, 1.0, 0.5}, json{-2.0, 1.0, 0.5}}) {
+        SCOPED_TRACE(scale.dump());
+        json file = readJson(kAssets + "Box/Box.gltf");
+        file["nodes"][1]["scale"] = scale;
+        file["nodes"][1]["rotation"] = {0.0, std::sin(0.3), 0.0, std::cos(0.3)};
+        const std::string dir = test::makeTempDir();
+        writeFile(dir + "/scaled.gltf", file.dump());
+        const Mesh mesh = loadGltfScene(dir + "/scaled.gltf").objects.at(0).mesh;
+        EXPECT_EQ(mesh.triangles.size(), 12u);
+        expectWindingMatchesNormals(mesh);
+    }
+}
+
+TEST(GltfLoader, UnknownUsedExtensionsAreWarnedAbout) {
+    const GltfImport imported = importGltfScene(kAssets + "16_volume/16_volume.gltf");
+    EXPECT_TRUE(anyWarningContains(imported, "extension KHR_materials_volume is used"));
+    EXPECT_FALSE(anyWarningContains(imported, "extension KHR_materials_transmission is used"));
+    EXPECT_EQ(imported.scene.objects.size(), 25u);
+}
+
 TEST(GltfLoader, BoxRendersRedInTheCentre) {
     Scene scene = loadGltfScene(kAssets + "Box/Box.gltf");
     scene.camera.width = 32;

@@ -573,6 +573,9 @@ struct Importer {
                      "required extension " + e +
                          " is not supported (supported: KHR_lights_punctual, KHR_materials_ior, "
                          "KHR_materials_transmission)");
+        for (const std::string& e : model.extensionsUsed)
+            if (!supported.count(e))
+                warn("extension " + e + " is used by the file but not supported, ignored");
         if (model.scenes.empty()) fail("scenes", "the file has no scene to render");
         int sceneIndex = model.defaultScene;
         if (sceneIndex < 0) sceneIndex = 0;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -23,6 +24,16 @@ namespace {
 using nlohmann::json;
 
 const std::string kAssets = std::string(SNELL_SHARED_DIR) + "/assets/gltf/";
+
+// The assets live in ../shared beside the checkout (CI has it); a checkout without it
+// skips these tests with a message instead of failing them.
+class GltfLoader : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        if (!std::filesystem::is_directory(kAssets))
+            GTEST_SKIP() << "no shared glTF assets at " << kAssets;
+    }
+};
 
 json readJson(const std::string& path) {
     std::ifstream in(path);
@@ -60,7 +71,7 @@ Vec3 rotateByQuaternion(const json& q, const Vec3& v) {
     return v + w * t + glm::cross(u, t);
 }
 
-TEST(GltfLoader, BoxHasTwelveTrianglesWithTheNodeMatrixApplied) {
+TEST_F(GltfLoader, BoxHasTwelveTrianglesWithTheNodeMatrixApplied) {
     const std::string path = kAssets + "Box/Box.gltf";
     const GltfImport imported = importGltfScene(path);
     const Scene& scene = imported.scene;
@@ -131,7 +142,7 @@ void expectWindingMatchesNormals(const Mesh& mesh) {
     }
 }
 
-TEST(GltfLoader, NormalsFollowNonUniformScaleAndMirrors) {
+TEST_F(GltfLoader, NormalsFollowNonUniformScaleAndMirrors) {
     expectWindingMatchesNormals(loadGltfScene(kAssets + "Box/Box.gltf").objects.at(0).mesh);
     for (const json& scale : {json{2.0, 1.0, 0.5}, json{-2.0, 1.0, 0.5}}) {
         SCOPED_TRACE(scale.dump());
@@ -146,14 +157,14 @@ TEST(GltfLoader, NormalsFollowNonUniformScaleAndMirrors) {
     }
 }
 
-TEST(GltfLoader, UnknownUsedExtensionsAreWarnedAbout) {
+TEST_F(GltfLoader, UnknownUsedExtensionsAreWarnedAbout) {
     const GltfImport imported = importGltfScene(kAssets + "16_volume/16_volume.gltf");
     EXPECT_TRUE(anyWarningContains(imported, "extension KHR_materials_volume is used"));
     EXPECT_FALSE(anyWarningContains(imported, "extension KHR_materials_transmission is used"));
     EXPECT_EQ(imported.scene.objects.size(), 25u);
 }
 
-TEST(GltfLoader, BoxRendersRedInTheCentre) {
+TEST_F(GltfLoader, BoxRendersRedInTheCentre) {
     Scene scene = loadGltfScene(kAssets + "Box/Box.gltf");
     scene.camera.width = 32;
     scene.camera.height = 24;
@@ -165,7 +176,7 @@ TEST(GltfLoader, BoxRendersRedInTheCentre) {
     EXPECT_EQ(image.at(0, 0), scene.background);  // the framing leaves a margin
 }
 
-TEST(GltfLoader, CamerasTakesThePerspectiveCameraFromItsNode) {
+TEST_F(GltfLoader, CamerasTakesThePerspectiveCameraFromItsNode) {
     const std::string path = kAssets + "Cameras/Cameras.gltf";
     const GltfImport imported = importGltfScene(path);
     const json file = readJson(path);
@@ -193,7 +204,7 @@ TEST(GltfLoader, CamerasTakesThePerspectiveCameraFromItsNode) {
         << expectedCorner.x << " " << expectedCorner.y << " " << expectedCorner.z;
 }
 
-TEST(GltfLoader, LightsSpotGivesThreeGltfSpots) {
+TEST_F(GltfLoader, LightsSpotGivesThreeGltfSpots) {
     const std::string path = kAssets + "LightsSpot/LightsSpot.gltf";
     const GltfImport imported = importGltfScene(path);
     const json file = readJson(path);
@@ -224,7 +235,7 @@ TEST(GltfLoader, LightsSpotGivesThreeGltfSpots) {
     EXPECT_FALSE(anyWarningContains(imported, "SpotRed"));
 }
 
-TEST(GltfLoader, IorGivesDielectricMaterials) {
+TEST_F(GltfLoader, IorGivesDielectricMaterials) {
     const GltfImport imported = importGltfScene(kAssets + "17_ior/17_ior.gltf");
     std::multiset<double> iors;
     for (const Object& o : imported.scene.objects) {
@@ -250,7 +261,7 @@ TEST(GltfLoader, IorGivesDielectricMaterials) {
     EXPECT_TRUE(anyWarningContains(imported, "ior_1.45", "transmissionFactor 0.5"));
 }
 
-TEST(GltfLoader, TexturesAreWarnedAbout) {
+TEST_F(GltfLoader, TexturesAreWarnedAbout) {
     const GltfImport imported = importGltfScene(kAssets + "BoxTextured/BoxTextured.gltf");
     EXPECT_TRUE(anyWarningContains(imported, "baseColorTexture", "not support textures"));
     ASSERT_EQ(imported.scene.objects.size(), 1u);
@@ -259,7 +270,7 @@ TEST(GltfLoader, TexturesAreWarnedAbout) {
     EXPECT_EQ(imported.scene.objects[0].mesh.triangles.size(), 12u);
 }
 
-TEST(GltfLoader, DuckIndicesAndCamera) {
+TEST_F(GltfLoader, DuckIndicesAndCamera) {
     const GltfImport imported = importGltfScene(kAssets + "Duck/Duck.gltf");
     ASSERT_EQ(imported.scene.objects.size(), 1u);
     EXPECT_EQ(imported.scene.objects[0].mesh.triangles.size(), 12636u / 3);
@@ -268,7 +279,7 @@ TEST(GltfLoader, DuckIndicesAndCamera) {
     EXPECT_DOUBLE_EQ(imported.scene.camera.verticalFov, 0.6605925559997559);  // the file's yfov
 }
 
-TEST(GltfLoader, OtherPrimitiveModesAreSkippedWithAWarning) {
+TEST_F(GltfLoader, OtherPrimitiveModesAreSkippedWithAWarning) {
     json file = readJson(kAssets + "Box/Box.gltf");
     file["meshes"][0]["primitives"][0]["mode"] = 1;  // LINES
     const std::string dir = test::makeTempDir();
@@ -278,7 +289,7 @@ TEST(GltfLoader, OtherPrimitiveModesAreSkippedWithAWarning) {
     EXPECT_TRUE(anyWarningContains(imported, "mode LINES", "skipped"));
 }
 
-TEST(GltfLoader, GlbContainerLoads) {
+TEST_F(GltfLoader, GlbContainerLoads) {
     // A GLB holding Box.gltf's JSON (its buffer stays a data URI): header, one JSON chunk.
     std::string text = readJson(kAssets + "Box/Box.gltf").dump();
     while (text.size() % 4) text += ' ';
@@ -299,7 +310,7 @@ TEST(GltfLoader, GlbContainerLoads) {
     EXPECT_EQ(scene.objects[0].mesh.triangles.size(), 12u);
 }
 
-TEST(GltfLoader, MissingFileIsAUserError) {
+TEST_F(GltfLoader, MissingFileIsAUserError) {
     const std::string path = kAssets + "does-not-exist.gltf";
     try {
         loadGltfScene(path);
@@ -310,7 +321,7 @@ TEST(GltfLoader, MissingFileIsAUserError) {
     }
 }
 
-TEST(GltfLoader, CorruptedJsonIsAUserError) {
+TEST_F(GltfLoader, CorruptedJsonIsAUserError) {
     const std::string dir = test::makeTempDir();
     const std::string path = dir + "/broken.gltf";
     const std::string text = slurp(kAssets + "Box/Box.gltf");
@@ -324,7 +335,7 @@ TEST(GltfLoader, CorruptedJsonIsAUserError) {
     }
 }
 
-TEST(GltfLoader, UnsupportedRequiredExtensionIsAUserError) {
+TEST_F(GltfLoader, UnsupportedRequiredExtensionIsAUserError) {
     json file = readJson(kAssets + "Box/Box.gltf");
     file["extensionsUsed"] = {"KHR_draco_mesh_compression"};
     file["extensionsRequired"] = {"KHR_draco_mesh_compression"};
@@ -341,7 +352,7 @@ TEST(GltfLoader, UnsupportedRequiredExtensionIsAUserError) {
     }
 }
 
-TEST(GltfLoader, CliRendersAGltfFileAndPrintsWarnings) {
+TEST_F(GltfLoader, CliRendersAGltfFileAndPrintsWarnings) {
     const std::string dir = test::makeTempDir();
     const test::CommandResult r = test::runSnell("render '" + kAssets +
                                                  "BoxTextured/BoxTextured.gltf' --width 16 "

@@ -14,6 +14,7 @@
 #include "progress.h"
 #include "scene_input.h"
 #include "snell/core/error.h"
+#include "snell/core/file_names.h"
 #include "snell/integrators/progressive.h"
 #include "snell/integrators/render.h"
 #include "snell/raster/rasterizer.h"
@@ -115,9 +116,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
                                ? std::string("adaptive")
                                : toString(SampleRange{result.sampleBegin, result.sampleEnd})},
         {"snell:stop", toString(result.stopReason)}};
-    const bool exr =
-        args.output.size() >= 4 && (args.output.substr(args.output.size() - 4) == ".exr" ||
-                                    args.output.substr(args.output.size() - 4) == ".EXR");
+    const bool exr = lowercaseExtension(args.output) == ".exr";
     if (exr) {
         writeFilm(args.output, result.film, metadata);  // with the statistics channels, mergeable
     } else {

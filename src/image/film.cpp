@@ -9,6 +9,7 @@
 
 #include "oiio_metadata.h"
 #include "snell/core/error.h"
+#include "snell/core/file_names.h"
 
 namespace snell {
 
@@ -92,10 +93,7 @@ FilmError Film::estimateError() const {
 }
 
 void writeFilm(const std::string& path, const Film& film, const ImageMetadata& metadata) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
-    if (ext != ".exr")
+    if (lowercaseExtension(path) != ".exr")
         throw UserError(SourceLocation{path, "", 0, 0},
                         "a partial render (--sample-range) must be written as .exr: it keeps the "
                         "film statistics");

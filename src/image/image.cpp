@@ -9,6 +9,7 @@
 
 #include "oiio_metadata.h"
 #include "snell/core/error.h"
+#include "snell/core/file_names.h"
 
 namespace snell {
 
@@ -17,9 +18,7 @@ namespace {
 enum class FileKind { Png, Exr };
 
 FileKind kindOf(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return std::tolower(c); });
+    const std::string ext = lowercaseExtension(path);
     if (ext == ".png") return FileKind::Png;
     if (ext == ".exr") return FileKind::Exr;
     throw UserError(

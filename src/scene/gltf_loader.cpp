@@ -16,6 +16,7 @@
 #include <set>
 
 #include "snell/core/error.h"
+#include "snell/core/file_names.h"
 
 namespace snell {
 
@@ -29,16 +30,6 @@ std::string num(double v) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%g", v);
     return buffer;
-}
-
-std::string lowerExtension(const std::string& path) {
-    const auto slash = path.find_last_of("/\\");
-    const auto dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-    std::string ext = path.substr(dot);
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
 }
 
 // Textures are not supported yet: keep the encoded bytes undecoded (fast, and a PNG
@@ -554,7 +545,7 @@ struct Importer {
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(skipImage, nullptr);
         std::string err, gltfWarn;
-        const bool binary = lowerExtension(path) == ".glb";
+        const bool binary = lowercaseExtension(path) == ".glb";
         const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &gltfWarn, path)
                                : loader.LoadASCIIFromFile(&model, &err, &gltfWarn, path);
         if (!ok) {
@@ -600,7 +591,7 @@ struct Importer {
 }  // namespace
 
 bool isGltfPath(const std::string& path) {
-    const std::string ext = lowerExtension(path);
+    const std::string ext = lowercaseExtension(path);
     return ext == ".gltf" || ext == ".glb";
 }
 

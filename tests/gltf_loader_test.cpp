@@ -115,13 +115,13 @@ TEST_F(GltfLoader, BoxHasTwelveTrianglesWithTheNodeMatrixApplied) {
     }
     // baseColorFactor (0.8, 0, 0) -> kd; ka = 0.1 kd.
     const Material& mat = scene.materials[static_cast<std::size_t>(box.material)];
-    EXPECT_NEAR(mat.kd.r, 0.8, 1e-6);  // the file stores float32 numbers
-    EXPECT_EQ(mat.kd.g, 0.0);
-    EXPECT_NEAR(mat.ka.r, 0.1 * mat.kd.r, 1e-15);
+    EXPECT_NEAR(mat.local.kd.r, 0.8, 1e-6);  // the file stores float32 numbers
+    EXPECT_EQ(mat.local.kd.g, 0.0);
+    EXPECT_NEAR(mat.local.ka.r, 0.1 * mat.local.kd.r, 1e-15);
     // No lights in the file: a distant and an ambient light are added, with a warning.
     ASSERT_EQ(scene.lights.size(), 2u);
-    EXPECT_EQ(scene.lights[0].type, LightType::Distant);
-    EXPECT_EQ(scene.lights[1].type, LightType::Ambient);
+    EXPECT_EQ(scene.lights[0].type(), LightType::Distant);
+    EXPECT_EQ(scene.lights[1].type(), LightType::Ambient);
     EXPECT_TRUE(anyWarningContains(imported, "no KHR_lights_punctual lights"));
     // No camera: the default camera frames the bounds, every corner in front of it.
     const Vec3 forward = glm::normalize(scene.camera.target - scene.camera.position);
@@ -211,12 +211,14 @@ TEST_F(GltfLoader, LightsSpotGivesThreeGltfSpots) {
     const json& lights = file["extensions"]["KHR_lights_punctual"]["lights"];
     ASSERT_EQ(imported.scene.lights.size(), 3u);
     for (int i = 0; i < 3; ++i) {
-        const Light& l = imported.scene.lights[static_cast<std::size_t>(i)];
+        const Light& light = imported.scene.lights[static_cast<std::size_t>(i)];
+        ASSERT_EQ(light.type(), LightType::Spot);
+        const SpotLight& l = *light.as<SpotLight>();
         const json& node = file["nodes"][i + 1];
         const json& g = lights[node["extensions"]["KHR_lights_punctual"]["light"].get<int>()];
         SCOPED_TRACE(g["name"].get<std::string>());
-        EXPECT_EQ(l.name, g["name"]);
-        EXPECT_EQ(l.type, LightType::Spot);
+        EXPECT_EQ(light.name, g["name"]);
+        EXPECT_EQ(light.type(), LightType::Spot);
         EXPECT_EQ(l.falloff, SpotFalloff::Gltf);
         EXPECT_EQ(l.attenuation, Attenuation::InverseSquare);
         EXPECT_DOUBLE_EQ(l.cutoff, g["spot"]["outerConeAngle"].get<double>());     // pi/6
@@ -224,13 +226,14 @@ TEST_F(GltfLoader, LightsSpotGivesThreeGltfSpots) {
         EXPECT_NEAR(l.cutoff, kPi / 6, 1e-7);
         EXPECT_NEAR(l.innerCone, kPi / 10, 1e-7);
         for (int c = 0; c < 3; ++c) {
-            EXPECT_NEAR(l.intensity[c], 450.0 * g["color"][c].get<double>(), 1e-9);
+            EXPECT_NEAR(l.radiantIntensity[c], 450.0 * g["color"][c].get<double>(), 1e-9);
             EXPECT_DOUBLE_EQ(l.position[c], node["translation"][c].get<double>());
         }
         const Vec3 axis = rotateByQuaternion(node["rotation"], Vec3(0, 0, -1));
         EXPECT_NEAR(glm::length(l.direction - glm::normalize(axis)), 0.0, 1e-6);
     }
-    EXPECT_NEAR(imported.scene.lights[0].direction.y, -1.0, 1e-6);  // SpotRed points down
+    EXPECT_NEAR(imported.scene.lights[0].as<SpotLight>()->direction.y, -1.0,
+                1e-6);  // SpotRed points down
     EXPECT_TRUE(anyWarningContains(imported, "SpotBlue", "range"));
     EXPECT_FALSE(anyWarningContains(imported, "SpotRed"));
 }
@@ -240,16 +243,16 @@ TEST_F(GltfLoader, IorGivesDielectricMaterials) {
     std::multiset<double> iors;
     for (const Object& o : imported.scene.objects) {
         const Material& m = imported.scene.materials[static_cast<std::size_t>(o.material)];
-        if (m.type == MaterialType::Dielectric) {
-            iors.insert(m.ior);
-            EXPECT_NEAR(m.transmittance.r, 0.8, 1e-6);  // baseColorFactor
-            EXPECT_EQ(m.kd, Color(0.0));
+        if (const GlassMaterial* glass = m.as<GlassMaterial>()) {
+            iors.insert(glass->ior);
+            EXPECT_NEAR(glass->tint.r, 0.8, 1e-6);  // baseColorFactor
+            EXPECT_EQ(m.local.kd, Color(0.0));
         } else {
-            EXPECT_EQ(m.type, MaterialType::Opaque) << m.name;
+            EXPECT_EQ(m.type(), MaterialType::Opaque) << m.name;
             EXPECT_TRUE(m.name == "pbr" || m.name == "ior_2_no_transmission") << m.name;
             // roughness 0.4: alpha = 0.16, n = 2/alpha^2 - 2; ks = 0.2 (1 - 0.4).
-            EXPECT_NEAR(m.exponent, 2.0 / (0.16 * 0.16) - 2.0, 1e-4);  // 0.4 as float32
-            EXPECT_NEAR(m.ks, 0.12, 1e-6);
+            EXPECT_NEAR(m.local.exponent, 2.0 / (0.16 * 0.16) - 2.0, 1e-4);  // 0.4 as float32
+            EXPECT_NEAR(m.local.ks, 0.12, 1e-6);
         }
     }
     ASSERT_EQ(iors.size(), 3u);

@@ -125,7 +125,8 @@ TEST(PathTracer, RoughnessToZeroConvergesToSmoothGlass) {
     const int glass = rough.objects.back().material;
     std::vector<double> errors;
     for (double roughness : {0.3, 0.1, 0.04}) {
-        rough.materials[static_cast<std::size_t>(glass)].roughness = roughness;
+        rough.materials[static_cast<std::size_t>(glass)].as<RoughGlassMaterial>()->roughness =
+            roughness;
         errors.push_back(compareToReference(renderMc(rough, 256).film.image(), reference).rmse);
     }
     // The noise floor: the smooth estimator at 256 spp against the same reference.
@@ -137,7 +138,8 @@ TEST(PathTracer, RoughnessToZeroConvergesToSmoothGlass) {
     EXPECT_LT(errors[2], 1.5 * noise);  // at r = 0.04 (alpha 1.6e-3) within noise of smooth
     EXPECT_GT(errors[0], 3.0 * noise);  // and r = 0.3 is visibly different
 
-    rough.materials[static_cast<std::size_t>(glass)].roughness = 0.01;  // alpha 1e-4: smooth
+    rough.materials[static_cast<std::size_t>(glass)].as<RoughGlassMaterial>()->roughness =
+        0.01;  // alpha 1e-4: smooth
     const Image tiny = renderMc(rough, 16).film.image();
     const Image same = renderMc(smooth, 16).film.image();
     EXPECT_EQ(

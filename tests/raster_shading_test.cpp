@@ -5,7 +5,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "snell/lights/light_eval.h"
+#include "snell/lights/light.h"
 #include "snell/materials/reflection_model.h"
 #include "snell/raster/rasterizer.h"
 #include "test_support.h"
@@ -28,11 +28,11 @@ Scene sceneOf(const json& objects, const json& lights, const json& camera, const
 // lecture's I, computed here with the shared light and reflection code.
 Color lectureIntensity(const Scene& scene, const Material& m, const Vec3& p, const Vec3& n,
                        const Vec3& eye) {
-    Color I = m.emission + reflectAmbient(m, ambientIntensity(scene.lights));
+    Color I = m.emission + reflectAmbient(m.local, ambientIntensity(scene.lights));
     const Vec3 wo = glm::normalize(eye - p);
     for (const Light& l : scene.lights) {
-        const auto s = illuminate(l, p);
-        if (s) I += reflectDirect(scene.model, m, n, wo, s->wi, s->incident);
+        const auto s = sampleLi(l, p);
+        if (s) I += reflectDirect(scene.model, m.local, n, wo, s->wi, s->incident);
     }
     return I;
 }

@@ -198,7 +198,7 @@ TEST(RefractionRender, GridShiftThroughTiltedPlateMatchesClosedForm) {
     plate.center = plateObject.box.center;
     plate.normal = plateObject.box.axes[2];
     plate.thickness = 2.0 * plateObject.box.halfExtents.z;
-    plate.ior = scene.materials[static_cast<std::size_t>(plateObject.material)].ior;
+    plate.ior = scene.materials[static_cast<std::size_t>(plateObject.material)].glass()->ior;
     plate.outsideIor = scene.outsideIor;
     const double zGrid = scene.objects[1].quad.corner.z;
 

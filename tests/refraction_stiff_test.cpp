@@ -396,8 +396,7 @@ TEST(RefractionStiff, TessellatedGlassSphereMatchesAnalytic) {
         return d;
     };
     Scene analytic, mesh;
-    Material glass;
-    glass.type = MaterialType::Dielectric;
+    const Material glass = makeMaterial(GlassMaterial{});
     analytic.materials = mesh.materials = {glass};
     Object a;
     a.sphere = {Vec3(0.0), 1.0};

@@ -34,8 +34,8 @@ TEST(SceneLoader, AnglesAreDegreesInFilesAndRadiansInCode) {
         R"({"camera": {"fov": 90}, "lights": [{"type": "spot", "cutoff": 45, "inner_cone": 30, "falloff": "gltf"}]})",
         "scene.json");
     EXPECT_NEAR(scene.camera.verticalFov, kPi / 2, 1e-15);
-    EXPECT_NEAR(scene.lights[0].cutoff, kPi / 4, 1e-15);
-    EXPECT_NEAR(scene.lights[0].innerCone, kPi / 6, 1e-15);
+    EXPECT_NEAR(scene.lights[0].as<SpotLight>()->cutoff, kPi / 4, 1e-15);
+    EXPECT_NEAR(scene.lights[0].as<SpotLight>()->innerCone, kPi / 6, 1e-15);
 }
 
 TEST(SceneLoader, TransformsApplyScaleThenRotationThenTranslation) {
@@ -135,10 +135,10 @@ TEST(SceneLoader, InlineMeshesAndGeneratedSpheres) {
 TEST(SceneLoader, DefaultSceneHasTheFourLightTypesAndAMirror) {
     const Scene scene = defaultScene();
     int types[4] = {0, 0, 0, 0};
-    for (const Light& l : scene.lights) ++types[static_cast<int>(l.type)];
+    for (const Light& l : scene.lights) ++types[static_cast<int>(l.type())];
     for (int t = 0; t < 4; ++t) EXPECT_GE(types[t], 1) << t;
     bool mirror = false;
-    for (const Material& m : scene.materials) mirror |= maxComponent(m.kr) > 0.5;
+    for (const Material& m : scene.materials) mirror |= maxComponent(m.mirror()) > 0.5;
     EXPECT_TRUE(mirror);
 }
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
-#include "snell/lights/light_eval.h"
+#include "snell/lights/light.h"
 #include "test_support.h"
 
 namespace snell {

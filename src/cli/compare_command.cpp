@@ -108,7 +108,7 @@ int runCompare(const CompareArgs& args) {
         throw UserError("--profile-row " + std::to_string(args.profileRow) +
                         " is outside the image (height " + std::to_string(scene.camera.height) +
                         ")");
-    for (const std::string& note : rasterLimitations(scene))
+    for (const std::string& note : rendererLimitations(scene, Renderer::Raster))
         std::fprintf(stderr, "snell: raster: %s\n", note.c_str());
 
     RasterOptions options = args.raster;
@@ -194,8 +194,7 @@ int runRasterBench(const BenchArgs& args) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::size_t triangles = 0;
     for (const RasterMesh& m : meshes) triangles += m.triangles.size();
-    int lights = 0;
-    for (const Light& l : scene.lights) lights += l.type != LightType::Ambient;
+    const int lights = static_cast<int>(directLights(scene.lights).size());
     std::printf(
         "scene %s at %dx%d: %zu triangles, %d direct lights, %s shading, %s interpolation; "
         "tessellation "

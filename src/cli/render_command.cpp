@@ -151,7 +151,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
 int runRasterRender(const RenderArgs& args, Scene& scene) {
     RasterOptions options = args.raster;
     options.threads = args.threads;
-    for (const std::string& note : rasterLimitations(scene))
+    for (const std::string& note : rendererLimitations(scene, Renderer::Raster))
         std::fprintf(stderr, "snell: raster: %s\n", note.c_str());
     const RasterResult result = renderRaster(scene, options);
     writeImage(args.output, result.image);

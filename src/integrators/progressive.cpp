@@ -1,20 +1,16 @@
 #include "snell/integrators/progressive.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "snell/core/error.h"
+#include "snell/integrators/tiles.h"
 
 namespace snell {
 
 namespace {
-
-constexpr int kTile = 16;
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -126,8 +122,8 @@ ProgressiveResult renderProgressive(const Scene& scene, const Accel& accel,
     const PathTracer tracer(scene, accel, options.path);
     const int width = scene.camera.width, height = scene.camera.height;
     const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
-    const int tileCount = tilesX * tilesY;
+    const TileGrid tiles(width, height);
+    const int tileCount = tiles.count();
     SNELL_CHECK(options.maxSpp > 0);
 
     ProgressiveResult result;
@@ -171,31 +167,22 @@ ProgressiveResult renderProgressive(const Scene& scene, const Accel& accel,
             std::fill(counts.begin(), counts.end(), static_cast<std::uint32_t>(size));
         }
 
-        arena.execute([&] {
-            tbb::parallel_for(
-                tbb::blocked_range<int>(0, tileCount, 1),
-                [&](const tbb::blocked_range<int>& range) {
-                    for (int tile = range.begin(); tile != range.end(); ++tile) {
-                        PathContext& context = tileContexts[static_cast<std::size_t>(tile)];
-                        const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-                        for (int y = y0; y < std::min(y0 + kTile, height); ++y) {
-                            for (int x = x0; x < std::min(x0 + kTile, width); ++x) {
-                                const std::size_t p = static_cast<std::size_t>(y) * width + x;
-                                for (std::uint32_t k = 0; k < counts[p]; ++k) {
-                                    const Color L =
-                                        renderPixelSample(tracer, camera, x, y, nextIndex[p]++,
+        tiles.forEach(arena, [&](const Tile& tile) {
+            PathContext& context = tileContexts[static_cast<std::size_t>(tile.index)];
+            for (int y = tile.y0; y < tile.y1; ++y) {
+                for (int x = tile.x0; x < tile.x1; ++x) {
+                    const std::size_t p = static_cast<std::size_t>(y) * width + x;
+                    for (std::uint32_t k = 0; k < counts[p]; ++k) {
+                        const Color L = renderPixelSample(tracer, camera, x, y, nextIndex[p]++,
                                                           options.seed, context);
-                                    if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film
-                                                         // (DESIGN.md)
-                                        ++tileNonFinite[static_cast<std::size_t>(tile)];
-                                        continue;
-                                    }
-                                    result.film.add(p, L);
-                                }
-                            }
+                        if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film
+                            ++tileNonFinite[static_cast<std::size_t>(tile.index)];
+                            continue;
                         }
+                        result.film.add(p, L);
                     }
-                });
+                }
+            }
         });
         for (std::uint32_t c : counts) samplesTaken += c;
 

@@ -1,13 +1,12 @@
 #include "snell/integrators/render.h"
 
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <atomic>
 #include <chrono>
 #include <numeric>
 
+#include "bench_probe.h"
 #include "snell/camera/camera.h"
+#include "snell/integrators/tiles.h"
 #include "snell/sampling/rng.h"
 
 namespace snell {
@@ -38,9 +37,9 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
     const WhittedIntegrator integrator(scene, accel, plan);
     const int width = scene.camera.width, height = scene.camera.height;
     const int spp = scene.camera.samplesPerPixel;
-    constexpr int kTile = 16;
-    const int tilesX = (width + kTile - 1) / kTile, tilesY = (height + kTile - 1) / kTile;
-    const int tileCount = tilesX * tilesY;
+    const TileGrid tiles(width, height);
+    const int tileCount = tiles.count();
+    const bool measured = options.recordRays || options.timeRayKinds;
 
     RenderResult result;
     result.image = Image(width, height);
@@ -48,25 +47,30 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
     // which thread ran which tile.
     std::vector<TraceContext> tileContexts(static_cast<std::size_t>(tileCount));
     std::vector<std::uint64_t> tileNonFinite(static_cast<std::size_t>(tileCount), 0);
+    std::vector<BenchProbe> tileProbes(measured ? static_cast<std::size_t>(tileCount) : 0);
     std::vector<std::vector<RecordedRay>> tileRays(
         options.recordRays ? static_cast<std::size_t>(tileCount) : 0);
     std::atomic<int> tilesDone{0};
 
-    auto renderTile = [&](int tile) {
+    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+    tiles.forEach(arena, [&](const Tile& tile) {
+        const std::size_t t = static_cast<std::size_t>(tile.index);
         TraceContext context;  // local while the tile runs: no false sharing between threads
-        context.timed = options.timeRayKinds;
-        if (options.recordRays) context.recorded = &tileRays[static_cast<std::size_t>(tile)];
-        const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-        for (int y = y0; y < std::min(y0 + kTile, height); ++y) {
-            for (int x = x0; x < std::min(x0 + kTile, width); ++x) {
+        if (measured) {
+            tileProbes[t].timed = options.timeRayKinds;
+            if (options.recordRays) tileProbes[t].recorded = &tileRays[t];
+            context.bench = &tileProbes[t];
+        }
+        for (int y = tile.y0; y < tile.y1; ++y) {
+            for (int x = tile.x0; x < tile.x1; ++x) {
                 Color sum(0.0);
                 int kept = 0;
                 for (int s = 0; s < spp; ++s) {
                     const Vec2 film = pixelSamplePosition(x, y, s, spp, options.seed, width);
                     const Color L = integrator.radiance(
                         camera.position, camera.rayDirection(film.x, film.y), context);
-                    if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film (DESIGN.md)
-                        ++tileNonFinite[static_cast<std::size_t>(tile)];
+                    if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film (docs/design.md)
+                        ++tileNonFinite[t];
                         continue;
                     }
                     sum += L;
@@ -75,33 +79,24 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                 result.image.set(x, y, kept > 0 ? sum / static_cast<double>(kept) : Color(0.0));
             }
         }
-        context.recorded = nullptr;
-        tileContexts[static_cast<std::size_t>(tile)] = context;
+        context.bench = nullptr;
+        tileContexts[t] = context;
         const int done = ++tilesDone;
         if (options.progress) options.progress(static_cast<double>(done) / tileCount);
-    };
-
-    tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, tileCount, 1),
-                          [&](const tbb::blocked_range<int>& range) {
-                              for (int tile = range.begin(); tile != range.end(); ++tile)
-                                  renderTile(tile);
-                          });
     });
 
-    for (int t = 0; t < tileCount; ++t) {
-        const TraceContext& context = tileContexts[static_cast<std::size_t>(t)];
+    for (std::size_t t = 0; t < static_cast<std::size_t>(tileCount); ++t) {
+        const TraceContext& context = tileContexts[t];
         result.counts += context.counts;
-        result.nonFiniteSamples += tileNonFinite[static_cast<std::size_t>(t)];
+        result.nonFiniteSamples += tileNonFinite[t];
         result.selfHits += context.selfHits;
         result.totalInternalReflections += context.totalInternalReflections;
+        if (!measured) continue;
         for (int k = 0; k < kRayKinds; ++k)
             result.ticksByKind[static_cast<std::size_t>(k)] +=
-                context.ticksByKind[static_cast<std::size_t>(k)];
+                tileProbes[t].ticksByKind[static_cast<std::size_t>(k)];
         if (options.recordRays)
-            result.rays.insert(result.rays.end(), tileRays[static_cast<std::size_t>(t)].begin(),
-                               tileRays[static_cast<std::size_t>(t)].end());
+            result.rays.insert(result.rays.end(), tileRays[t].begin(), tileRays[t].end());
     }
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

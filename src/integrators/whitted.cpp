@@ -1,15 +1,11 @@
 #include "snell/integrators/whitted.h"
 
 #include <algorithm>
-#include <chrono>
 #include <limits>
-#if defined(__x86_64__)
-#include <x86intrin.h>
-#endif
 
-#include "snell/lights/light_eval.h"
-#include "snell/materials/fresnel.h"
-#include "snell/materials/reflection_model.h"
+#include "bench_probe.h"
+#include "shadow_origin.h"
+#include "snell/shading/direct_light.h"
 
 namespace snell {
 
@@ -27,59 +23,9 @@ const Vec3 kMediaProbeDir =
     glm::normalize(Vec3(0.2672612, 0.5345225, 0.8017837) + Vec3(1e-3, -2e-3, 0.0));
 
 bool isDielectric(const Material& m) {
-    return m.type == MaterialType::Dielectric;
+    return m.isDielectric();
 }
 }  // namespace
-
-bool MediumStack::contains(int object) const {
-    for (int i = 0; i < size; ++i)
-        if (entries[static_cast<std::size_t>(i)].object == object) return true;
-    return false;
-}
-
-MediumStack MediumStack::entered(int object, double ior) const {
-    MediumStack out = *this;
-    if (out.size == kCapacity) {  // drop the outermost: the innermost media decide
-        std::copy(out.entries.begin() + 1, out.entries.end(), out.entries.begin());
-        --out.size;
-    }
-    out.entries[static_cast<std::size_t>(out.size++)] = {object, ior};
-    return out;
-}
-
-MediumStack MediumStack::left(int object) const {
-    MediumStack out = *this;
-    for (int i = out.size - 1; i >= 0; --i) {
-        if (out.entries[static_cast<std::size_t>(i)].object != object) continue;
-        std::copy(out.entries.begin() + i + 1, out.entries.begin() + out.size,
-                  out.entries.begin() + i);
-        --out.size;
-        break;
-    }
-    return out;
-}
-
-std::uint64_t readTicks() {
-#if defined(__x86_64__)
-    return __rdtsc();
-#else
-    return static_cast<std::uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count());
-#endif
-}
-
-WhittedIntegrator::KindTimer::KindTimer(TraceContext& c, RayKind k) : context(c), kind(k) {
-    if (!context.timed) return;
-    savedChildTicks = context.childTicks;
-    context.childTicks = 0;
-    start = readTicks();
-}
-
-WhittedIntegrator::KindTimer::~KindTimer() {
-    if (!context.timed) return;
-    const std::uint64_t total = readTicks() - start;
-    context.ticksByKind[static_cast<int>(kind)] += total - std::min(total, context.childTicks);
-    context.childTicks = savedChildTicks + total;
-}
 
 WhittedIntegrator::WhittedIntegrator(const Scene& scene, const Accel& accel, const Plan& plan,
                                      const WhittedOptions& options)
@@ -87,14 +33,14 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const Accel& accel, con
       accel_(accel),
       plan_(plan),
       options_(options),
-      ambient_(ambientIntensity(scene.lights)) {
-    for (const Light& l : scene.lights)
-        if (l.type != LightType::Ambient) directLights_.push_back(&l);
+      shading_{scene.model, scene.outsideIor, BsdfScope::Specular},
+      ambient_(ambientIntensity(scene.lights)),
+      directLights_(directLights(scene.lights)) {
     for (const Object& o : scene.objects) {
         const Material& m = scene.materials[static_cast<std::size_t>(o.material)];
         if (!isDielectric(m)) continue;
         ++dielectricObjects_;
-        anyShadowTransmission_ |= m.shadowTransmission;
+        anyShadowTransmission_ |= m.glass()->shadowTransmission;
     }
     // Coincident faces are within a few spawn offsets of each other; a margin of 1e-4 of
     // the pair's size plus its distance from the BVH frame is far more than that.
@@ -148,7 +94,7 @@ MediumStack WhittedIntegrator::mediaAt(const Vec3& p) const {
     for (auto it = containing.rbegin(); it != containing.rend(); ++it) {
         const Material& m = scene_.materials[static_cast<std::size_t>(
             scene_.objects[static_cast<std::size_t>(*it)].material)];
-        media = media.entered(*it, m.ior);
+        media = media.entered(*it, m.glass()->ior);
     }
     return media;
 }
@@ -164,7 +110,16 @@ Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, const Med
     Ray ray;
     ray.origin = origin;
     ray.dir = dir;
-    return trace(ray, RayKind::Primary, 0, Color(1.0), media, context);
+    if (context.bench)
+        return trace(ray, RayKind::Primary, 0, Color(1.0), media, context, *context.bench);
+    NoProbe probe;
+    return trace(ray, RayKind::Primary, 0, Color(1.0), media, context, probe);
+}
+
+Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, double distance,
+                                      TraceContext& context) const {
+    NoProbe probe;
+    return transmission(origin, dir, distance, context, probe);
 }
 
 WhittedIntegrator::Ray WhittedIntegrator::spawn(const SurfaceHit& hit, const Vec3& point,
@@ -199,13 +154,13 @@ bool WhittedIntegrator::isSelfHit(const Ray& ray, const SurfaceHit& hit) const {
     return glm::length(hit.p - ray.fromPoint) <= kSelfHitOffsets * ray.offset;
 }
 
+template <typename Probe>
 Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Color& throughput,
-                               const MediumStack& media, TraceContext& context) const {
-    const KindTimer timer(context, kind);
+                               const MediumStack& media, TraceContext& context,
+                               Probe& probe) const {
+    const auto timer = probe.time(kind);
     context.counts.add(kind);
-    if (context.recorded)
-        context.recorded->push_back(
-            {ray.origin, ray.dir, kInfinity, false, static_cast<int>(kind)});
+    probe.record(ray.origin, ray.dir, kInfinity, false, kind);
     const auto rayHit = accel_.intersect(ray.origin, ray.dir, kInfinity);
     if (!rayHit) return scene_.background;
 
@@ -213,63 +168,41 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
     if (isSelfHit(ray, hit)) ++context.selfHits;
     const Material& material = scene_.materials[static_cast<std::size_t>(hit.material)];
     const Vec3 wo = -ray.dir;
-    Color L = material.emission;
-    if (isDielectric(material))
-        return L + dielectric(ray, hit, material, depth, throughput, media, context);
-    // Opaque surfaces are shaded on the side the ray arrives from: the geometric normal
-    // decides the side, the shading normal is flipped with it (DESIGN.md, Conventions).
-    const bool front = glm::dot(hit.ng, wo) >= 0.0;
-    const Vec3 sideNormal = front ? hit.ng : -hit.ng;
-    const Vec3 n = front ? hit.ns : -hit.ns;
-    L += directLight(hit, material, wo, n, sideNormal, context);
+    const ShadingPoint point = makeShadingPoint(scene_, hit, wo, plan_.surfaceFrames);
+    const Bsdf bsdf = evalMaterial(material, point, shading_);
+    Color L = emittedRadiance(material, point);
+    if (std::holds_alternative<SmoothDielectricBsdf>(bsdf))
+        return L + dielectric(ray, hit, point, depth, throughput, media, context, probe);
 
-    const Color mirrorThroughput = throughput * material.kr;
+    // Ambient and every light that is not shadowed (shading/direct_light.h).
+    const ShadowOrigins origins(accel_, point, options_.terminatorFix);
+    L += directLight(
+        directLights_, point, bsdf, wo,
+        [&](std::size_t, const LightContribution& c) {
+            // The distance from the surface point, not the offset origin: they differ by the
+            // spawn offset, far below anything that could stand between them and the light.
+            return transmission(origins(c), c.sample.wi, c.sample.distance, context, probe);
+        },
+        ambientReflectance(bsdf) * ambient_);
+
+    const auto* phong = std::get_if<PhongBsdf>(&bsdf);
+    if (!phong) return L;
+    const Color mirrorThroughput = throughput * phong->kr;
     if (plan_.mirrorReflection && depth < scene_.limits.maxDepth &&
         maxComponent(mirrorThroughput) > scene_.limits.minContribution) {
-        Vec3 r = reflect(wo, n);
-        if (glm::dot(r, sideNormal) <= 0.0)
-            r = reflect(wo, sideNormal);  // shading normal bent it below
-        L += material.kr * trace(spawn(hit, hit.p, sideNormal, r), RayKind::Reflection, depth + 1,
-                                 mirrorThroughput, media, context);
+        L += phong->kr * trace(spawn(hit, hit.p, point.sideNormal(), mirrorDirection(point, wo)),
+                               RayKind::Reflection, depth + 1, mirrorThroughput, media, context,
+                               probe);
     }
     return L;
 }
 
-Color WhittedIntegrator::directLight(const SurfaceHit& hit, const Material& material,
-                                     const Vec3& wo, const Vec3& n, const Vec3& sideNormal,
-                                     TraceContext& context) const {
-    Color L = reflectAmbient(material, ambient_);
-    // On a smooth-shaded mesh the shading normal, not the flat triangle, says whether a light
-    // is above the surface. A shadow ray from the flat triangle toward a light below its
-    // plane would hit the triangle itself: the shadow terminator. Starting it at Hanika's
-    // smooth-surface point lifts it clear wherever the surface is convex toward the viewer.
-    const bool smooth = hit.pSmooth != hit.p;
-    Vec3 shadowPoint = hit.p;
-    if (smooth && options_.terminatorFix && glm::dot(hit.pSmooth - hit.p, sideNormal) > 0.0)
-        shadowPoint = hit.pSmooth;
-    // Offset toward the shaded side, whichever way a light lies from the flat triangle: one
-    // origin serves every shadow ray of this point.
-    const Vec3 o = accel_.spawnOrigin(shadowPoint, sideNormal, sideNormal, hit.featureSize);
-    for (const Light* light : directLights_) {
-        const auto sample = illuminate(*light, hit.p);
-        if (!sample || glm::dot(sample->wi, n) <= 0.0) continue;
-        if (!smooth && glm::dot(sample->wi, sideNormal) <= 0.0) continue;
-        // The distance from the surface point, not the offset origin: they differ by the
-        // spawn offset, far below anything that could stand between them and the light.
-        const Color T = transmission(o, sample->wi, sample->distance, context);
-        if (maxComponent(T) <= 0.0) continue;
-        L += T * reflectDirect(scene_.model, material, n, wo, sample->wi, sample->incident);
-    }
-    return L;
-}
-
+template <typename Probe>
 Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, double distance,
-                                      TraceContext& context) const {
-    const KindTimer timer(context, RayKind::Shadow);
+                                      TraceContext& context, Probe& probe) const {
+    const auto timer = probe.time(RayKind::Shadow);
     context.counts.add(RayKind::Shadow);
-    if (context.recorded)
-        context.recorded->push_back(
-            {origin, dir, distance, true, static_cast<int>(RayKind::Shadow)});
+    probe.record(origin, dir, distance, true, RayKind::Shadow);
     if (!anyShadowTransmission_) {
         if (!accel_.occluded(origin, dir, distance)) return Color(1.0);
         ++context.shadowsBlocked;
@@ -285,9 +218,10 @@ Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, doubl
         const auto rayHit = accel_.intersect(o, dir, remaining);
         if (!rayHit) return T;
         const SurfaceHit hit = refineHit(scene_, o, dir, *rayHit);
-        const Material& m = scene_.materials[static_cast<std::size_t>(hit.material)];
-        if (!isDielectric(m) || !m.shadowTransmission) break;
-        T *= m.transmittance;
+        const GlassMaterial* glass =
+            scene_.materials[static_cast<std::size_t>(hit.material)].glass();
+        if (!glass || !glass->shadowTransmission) break;
+        T *= glass->tint;
         if (maxComponent(T) <= 0.0) break;
         o = accel_.spawnOrigin(hit.p, hit.ng, dir, hit.featureSize);
     }
@@ -306,8 +240,8 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
     out.featureSize = hit.featureSize;
     // Crossing one face: into its object when the ray arrives against the outward normal.
     auto cross = [&](const SurfaceHit& face, bool first) {
-        const Material& m = scene_.materials[static_cast<std::size_t>(face.material)];
-        out.transmittance *= m.transmittance;
+        const GlassMaterial& m = *scene_.materials[static_cast<std::size_t>(face.material)].glass();
+        out.transmittance *= m.tint;
         if (glm::dot(face.ng, ray.dir) < 0.0) {
             out.beyond = out.beyond.entered(face.object, m.ior);
             if (out.beyond.size == MediumStack::kCapacity && media.size == MediumStack::kCapacity)
@@ -348,19 +282,14 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
     return out;
 }
 
-Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit, const Material& material,
-                                    int depth, const Color& throughput, const MediumStack& media,
-                                    TraceContext& context) const {
-    (void)material;
+template <typename Probe>
+Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
+                                    const ShadingPoint& point, int depth, const Color& throughput,
+                                    const MediumStack& media, TraceContext& context,
+                                    Probe& probe) const {
     if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
     const Vec3 wo = -ray.dir;
-    // The geometric normal decides the side; the shading normal (a tessellated sphere's
-    // interpolated normal) bends the rays, unless it faces away from the viewer.
-    const bool front = glm::dot(hit.ng, wo) > 0.0;
-    const Vec3 sideNormal = front ? hit.ng : -hit.ng;  // on the side of wo
-    Vec3 n = front ? hit.ns : -hit.ns;
-    if (glm::dot(n, wo) <= 0.0) n = sideNormal;
-
+    const Vec3 sideNormal = point.sideNormal();
     const Interface face = crossInterface(ray, hit, media, context);
     const double eta = face.etaT / face.etaI;
     Color L(0.0);
@@ -371,33 +300,27 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit, const
         const Color passThroughput = throughput * weight;
         if (maxComponent(passThroughput) <= scene_.limits.minContribution) return L;
         return weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir), RayKind::Refraction,
-                              depth + 1, passThroughput, face.beyond, context);
+                              depth + 1, passThroughput, face.beyond, context, probe);
     }
-    const double cosI = glm::dot(wo, n);
-    const double R = fresnelDielectric(cosI, eta);
+    // The shading normal bends both rays (materials/bsdf.h, splitDielectric).
+    const DielectricSplit split = splitDielectric(point, wo, eta);
+    const double R = split.reflectance;
     const Color reflectedThroughput = throughput * R;
     if (maxComponent(reflectedThroughput) > scene_.limits.minContribution) {
-        Vec3 r = reflect(wo, n);
-        if (glm::dot(r, sideNormal) <= 0.0) r = reflect(wo, sideNormal);
-        L += R * trace(spawn(hit, hit.p, sideNormal, r), RayKind::Reflection, depth + 1,
-                       reflectedThroughput, media, context);
+        L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected), RayKind::Reflection,
+                       depth + 1, reflectedThroughput, media, context, probe);
     }
-    if (R >= 1.0) {
+    if (!split.transmitted) {
         ++context.totalInternalReflections;
         return L;
     }
-    auto t = refract(wo, n, eta);
-    if (t && glm::dot(*t, sideNormal) >= 0.0) t = refract(wo, sideNormal, eta);  // bent back out
-    if (!t) {
-        ++context.totalInternalReflections;
-        return L;
-    }
-    // Radiance crossing the interface scales by T / eta^2 (NUMERICS.md, Fresnel).
+    // Radiance crossing the interface scales by T / eta^2 (docs/numerics.md, Fresnel).
     const Color weight = face.transmittance * ((1.0 - R) / (eta * eta));
     const Color refractedThroughput = throughput * weight;
     if (maxComponent(refractedThroughput) > scene_.limits.minContribution) {
-        L += weight * trace(spawn(hit, face.farPoint, sideNormal, *t), RayKind::Refraction,
-                            depth + 1, refractedThroughput, face.beyond, context);
+        L += weight * trace(spawn(hit, face.farPoint, sideNormal, *split.transmitted),
+                            RayKind::Refraction, depth + 1, refractedThroughput, face.beyond,
+                            context, probe);
     }
     return L;
 }

@@ -2,8 +2,8 @@
 
 namespace snell {
 
-Color reflectDirect(ReflectionModel model, const Material& material, const Vec3& n, const Vec3& wo,
-                    const Vec3& wi, const Color& incident) {
+Color reflectDirect(ReflectionModel model, const LocalTerms& material, const Vec3& n,
+                    const Vec3& wo, const Vec3& wi, const Color& incident) {
     const double cosL = glm::dot(n, wi);
     if (cosL <= 0.0) return Color(0.0);
     double specular = 0.0;

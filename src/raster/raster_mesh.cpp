@@ -69,7 +69,7 @@ const char* toString(VertexNormals n) {
 
 RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                                 const std::vector<glm::uvec3>& triangles, VertexNormals weighting,
-                                double creaseAngle) {
+                                double creaseAngle, const std::vector<Vec2>& uvs) {
     SNELL_CHECK(weighting != VertexNormals::FromMesh);
     const std::vector<unsigned> weld = weldPositions(positions);
     std::vector<Vec3> faceNormal(triangles.size());
@@ -103,7 +103,14 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
     RasterMesh out;
     out.triangles.resize(triangles.size());
     out.faceNormals = faceNormal;
-    std::vector<std::vector<std::pair<Vec3, unsigned>>> vertexCache(positions.size());
+    const bool withUvs = !uvs.empty();
+    // Per welded position: the output vertices made there, as (normal, uv, vertex).
+    struct Made {
+        Vec3 normal;
+        Vec2 uv;
+        unsigned vertex;
+    };
+    std::vector<std::vector<Made>> vertexCache(positions.size());
     for (std::size_t f = 0; f < triangles.size(); ++f) {
         for (int c = 0; c < 3; ++c) {
             const unsigned p = weld[triangles[f][c]];
@@ -120,12 +127,13 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
             }
             // The lecture's N_v = (N_1 + ... + N_k) / k, then normalised.
             const Vec3 n = unitOr(k > 0 ? sum / static_cast<double>(k) : sum, faceNormal[f]);
+            const Vec2 uv = withUvs ? uvs[triangles[f][c]] : Vec2(0.0);
             auto& cache = vertexCache[p];
             unsigned vertex = 0;
             bool found = false;
-            for (const auto& [cachedNormal, cachedVertex] : cache) {
-                if (cachedNormal == n) {
-                    vertex = cachedVertex;
+            for (const Made& made : cache) {
+                if (made.normal == n && made.uv == uv) {
+                    vertex = made.vertex;
                     found = true;
                     break;
                 }
@@ -134,7 +142,8 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                 vertex = static_cast<unsigned>(out.positions.size());
                 out.positions.push_back(positions[triangles[f][c]]);
                 out.normals.push_back(n);
-                cache.emplace_back(n, vertex);
+                if (withUvs) out.uvs.push_back(uv);
+                cache.push_back({n, uv, vertex});
             }
             out.triangles[f][c] = vertex;
         }
@@ -193,6 +202,7 @@ std::vector<RasterMesh> tessellateScene(const Scene& scene, const TessellationOp
         if (options.normals == VertexNormals::FromMesh && !mesh.normals.empty()) {
             raster.positions = std::move(mesh.positions);
             raster.normals = std::move(mesh.normals);
+            raster.uvs = std::move(mesh.uvs);
             raster.triangles = std::move(mesh.triangles);
             raster.faceNormals.reserve(raster.triangles.size());
             for (const glm::uvec3& t : raster.triangles)
@@ -202,7 +212,7 @@ std::vector<RasterMesh> tessellateScene(const Scene& scene, const TessellationOp
                                                 ? VertexNormals::Average
                                                 : options.normals;
             raster = averageVertexNormals(mesh.positions, mesh.triangles, weighting,
-                                          options.creaseAngle);
+                                          options.creaseAngle, mesh.uvs);
         }
         raster.object = static_cast<int>(i);
         raster.material = object.material;

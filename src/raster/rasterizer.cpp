@@ -10,8 +10,7 @@
 #include "pipeline.h"
 #include "snell/camera/camera.h"
 #include "snell/core/error.h"
-#include "snell/lights/light_eval.h"
-#include "snell/materials/reflection_model.h"
+#include "snell/shading/direct_light.h"
 
 namespace snell {
 
@@ -38,46 +37,54 @@ const char* toString(Interpolation i) {
     return i == Interpolation::Screen ? "screen" : "perspective";
 }
 
-std::vector<std::string> rasterLimitations(const Scene& scene) {
-    std::vector<std::string> notes;
-    std::vector<bool> used(scene.materials.size(), false);
-    for (const Object& o : scene.objects) used[static_cast<std::size_t>(o.material)] = true;
-    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-        if (!used[i]) continue;
-        const Material& m = scene.materials[i];
-        if (m.type == MaterialType::Dielectric) {
-            notes.push_back(
-                "material \"" + m.name +
-                "\" is glass: refraction and Fresnel reflection need rays, so the rasterizer draws "
-                "it "
-                "as an opaque surface with its own Ka, Kd, Ks" +
-                (m.shadowTransmission ? ", and it casts no shadow (shadow_transmission)" : ""));
-        } else if (maxComponent(m.kr) > 0.0) {
-            notes.push_back("material \"" + m.name +
-                            "\" is a mirror (kr > 0): mirror recursion needs rays, so the "
-                            "rasterizer draws only its "
-                            "local Ka, Kd, Ks terms");
-        }
-    }
-    if (scene.camera.samplesPerPixel > 1)
-        notes.push_back("spp = " + std::to_string(scene.camera.samplesPerPixel) +
-                        ": the rasterizer samples each pixel centre once (no antialiasing)");
-    return notes;
-}
-
 namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// What one light contributes at p with shading normal n toward wo: I_l [Kd (L.N) + Ks (R.V)^n]
-// (or the physical model), through the shared light and reflection code.
-Color lightTerm(const Scene& scene, const Light& light, const Material& material, const Vec3& p,
-                const Vec3& n, const Vec3& wo) {
-    const auto sample = illuminate(light, p);
-    if (!sample) return Color(0.0);
-    return reflectDirect(scene.model, material, n, wo, sample->wi, sample->incident);
+// Everything the stages share: the scene's lights and the shading rules of the layer.
+struct FrameSetup {
+    const Scene& scene;
+    std::vector<const Light*> lights;  // the direct lights, in scene order
+    Color ambient;
+    ShadingContext shading;
+    Vec3 eye;
+
+    explicit FrameSetup(const Scene& s, const Vec3& eyePosition)
+        : scene(s),
+          lights(directLights(s.lights)),
+          ambient(ambientIntensity(s.lights)),
+          shading{s.model, s.outsideIor, BsdfScope::Local},
+          eye(eyePosition) {}
+    int lightCount() const { return static_cast<int>(lights.size()); }
+    const Material& material(const RasterMesh& mesh) const {
+        return scene.materials[static_cast<std::size_t>(mesh.material)];
+    }
+};
+
+// A point of a face with a known normal (a vertex, a face centroid), seen from the eye.
+ShadingPoint pointWithNormal(const Vec3& p, const Vec3& n) {
+    ShadingPoint point;
+    point.p = point.pSmooth = p;
+    point.ng = point.ns = n;
+    return point;
+}
+
+// Emission plus Ka Ia: what a surface shows with every direct light shadowed.
+Color unlitColor(const FrameSetup& frame, const Material& material, const ShadingPoint& point,
+                 const Bsdf& bsdf) {
+    return emittedRadiance(material, point) + ambientReflectance(bsdf) * frame.ambient;
+}
+
+// Light l's unshadowed contribution at a point of known normal (Gouraud vertices, flat faces).
+Color lightAt(const FrameSetup& frame, const Material& material, const Vec3& p, const Vec3& n,
+              int l) {
+    const ShadingPoint point = pointWithNormal(p, n);
+    const Bsdf bsdf = evalMaterial(material, point, frame.shading);
+    const auto c = unshadowedLight(*frame.lights[static_cast<std::size_t>(l)], point, bsdf,
+                                   glm::normalize(frame.eye - p));
+    return c ? c->value : Color(0.0);
 }
 
 // Attribute layouts (doubles per vertex):
@@ -105,6 +112,218 @@ struct MeshSetup {
     std::vector<std::vector<std::uint32_t>> bins;  // triangles per band of rows, in order
 };
 
+// Shadow maps: one per direct light, over every mesh that blocks light.
+std::vector<std::unique_ptr<ShadowMap>> renderShadowMaps(const FrameSetup& frame,
+                                                         const std::vector<RasterMesh>& meshes,
+                                                         const RasterOptions& options,
+                                                         tbb::task_arena& arena) {
+    std::vector<std::unique_ptr<ShadowMap>> maps(frame.lights.size());
+    if (!options.shadows || meshes.empty()) return maps;
+    std::vector<bool> casts(meshes.size());
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+        const GlassMaterial* glass = frame.material(meshes[m]).glass();
+        casts[m] = !(glass && glass->shadowTransmission);
+    }
+    arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, frame.lights.size(), [&](std::size_t l) {
+            maps[l] =
+                std::make_unique<ShadowMap>(*frame.lights[l], meshes, casts, options.shadowMaps);
+        });
+    });
+    return maps;
+}
+
+// The camera's clip-from-world matrix; near and far from the bounds unless given.
+Mat4 cameraClipFromWorld(const PinholeCamera& camera, const std::vector<RasterMesh>& meshes,
+                         const RasterOptions& options) {
+    const BoundingSphere bounds = boundingSphere(meshes);
+    const double distance = glm::length(bounds.center - camera.position);
+    const double zFar =
+        options.zFar > 0.0 ? options.zFar : (distance + bounds.radius) * 1.01 + 1e-6;
+    const double zNear = options.zNear > 0.0
+                             ? options.zNear
+                             : std::max(zFar * 1e-5, (distance - bounds.radius) * 0.99);
+    if (!(zNear < zFar))
+        throw UserError("raster: the near plane (" + std::to_string(zNear) +
+                        " m) must be closer than the far plane (" + std::to_string(zFar) + " m)");
+    return camera.clipFromView(zNear, zFar) * camera.viewFromWorld();
+}
+
+// One-sided: a closed surface seen from outside (the camera not in its bounds).
+bool isOneSided(const RasterMesh& mesh, const Vec3& eye, const RasterOptions& options) {
+    if (!options.backFaceCulling || !mesh.closed) return false;
+    Vec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (const Vec3& p : mesh.positions) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    return glm::any(glm::lessThan(eye, lo)) || glm::any(glm::greaterThan(eye, hi));
+}
+
+// Vertex stage: the attributes each shading mode interpolates (Gouraud lights the
+// vertices here, per side when both sides can be seen).
+void vertexAttributes(const FrameSetup& frame, const RasterMesh& mesh, Shading shading,
+                      tbb::task_arena& arena, MeshSetup& setup) {
+    const Material& material = frame.material(mesh);
+    const std::size_t stride =
+        static_cast<std::size_t>(attributeCount(shading, frame.lightCount()));
+    const std::size_t n = mesh.positions.size();
+    setup.front.resize(n * stride);
+    if (shading == Shading::Gouraud && setup.cull == Cull::None) setup.back.resize(n * stride);
+    arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, n, 4096),
+            [&](const tbb::blocked_range<std::size_t>& r) {
+                for (std::size_t v = r.begin(); v != r.end(); ++v) {
+                    const Vec3& p = mesh.positions[v];
+                    double* a = setup.front.data() + v * stride;
+                    a[0] = p.x, a[1] = p.y, a[2] = p.z;
+                    if (shading == Shading::Phong) {
+                        const Vec3& nv = mesh.normals[v];
+                        a[3] = nv.x, a[4] = nv.y, a[5] = nv.z;
+                    } else if (shading == Shading::Gouraud) {
+                        // Light the vertex: the lecture's I at the vertex normal, each channel.
+                        for (int side = 0; side < (setup.back.empty() ? 1 : 2); ++side) {
+                            double* out =
+                                (side == 0 ? setup.front.data() : setup.back.data()) + v * stride;
+                            const Vec3 nv = side == 0 ? mesh.normals[v] : -mesh.normals[v];
+                            const ShadingPoint point = pointWithNormal(p, nv);
+                            const Color base =
+                                unlitColor(frame, material, point,
+                                           evalMaterial(material, point, frame.shading));
+                            out[0] = p.x, out[1] = p.y, out[2] = p.z;
+                            out[3] = base.r, out[4] = base.g, out[5] = base.b;
+                            for (int l = 0; l < frame.lightCount(); ++l) {
+                                const Color c = lightAt(frame, material, p, nv, l);
+                                out[6 + 3 * l] = c.r, out[7 + 3 * l] = c.g, out[8 + 3 * l] = c.b;
+                            }
+                        }
+                    }
+                }
+            });
+    });
+}
+
+// Flat shading: one colour per face and side, from the face normal at the centroid.
+void faceColors(const FrameSetup& frame, const RasterMesh& mesh, tbb::task_arena& arena,
+                MeshSetup& setup) {
+    const Material& material = frame.material(mesh);
+    const std::size_t perFace = static_cast<std::size_t>(1 + frame.lightCount());
+    const int sides = setup.cull == Cull::BackFaces ? 1 : 2;
+    setup.faceColors.resize(mesh.triangles.size() * 2 * perFace);
+    arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, mesh.triangles.size(), [&](std::size_t t) {
+            const glm::uvec3 tri = mesh.triangles[t];
+            const Vec3 centroid =
+                (mesh.positions[tri.x] + mesh.positions[tri.y] + mesh.positions[tri.z]) / 3.0;
+            for (int side = 0; side < sides; ++side) {
+                const Vec3 nf = side == 0 ? mesh.faceNormals[t] : -mesh.faceNormals[t];
+                const ShadingPoint point = pointWithNormal(centroid, nf);
+                Color* out =
+                    setup.faceColors.data() + (2 * t + static_cast<std::size_t>(side)) * perFace;
+                out[0] = unlitColor(frame, material, point,
+                                    evalMaterial(material, point, frame.shading));
+                for (int l = 0; l < frame.lightCount(); ++l)
+                    out[1 + l] = lightAt(frame, material, centroid, nf, l);
+            }
+        });
+    });
+}
+
+// Phong shading: which faces have vertex normals that differ from the face (the
+// terminator rule of shading/direct_light.h treats those as smooth).
+void smoothFaces(const RasterMesh& mesh, MeshSetup& setup) {
+    setup.smooth.resize(mesh.triangles.size());
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const glm::uvec3 tri = mesh.triangles[t];
+        const Vec3& nf = mesh.faceNormals[t];
+        setup.smooth[t] =
+            mesh.normals[tri.x] != nf || mesh.normals[tri.y] != nf || mesh.normals[tri.z] != nf;
+    }
+}
+
+// Binning, in triangle order. Triangles entirely outside the frustum and back faces of
+// one-sided meshes are dropped here, once, rather than in every band; the counts are made
+// here too, so they do not depend on the number of bands.
+void binTriangles(const RasterMesh& mesh, int bandCount, int bandHeight, int height,
+                  MeshSetup& setup, RasterStats& stats) {
+    setup.bins.assign(static_cast<std::size_t>(bandCount), {});
+    const auto& codes = setup.vertices.outcodes;
+    const auto& sv = setup.vertices.screen;
+    stats.triangles += static_cast<long long>(mesh.triangles.size());
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const glm::uvec3 tri = mesh.triangles[t];
+        const std::uint32_t c0 = codes[tri.x], c1 = codes[tri.y], c2 = codes[tri.z];
+        int firstBand = 0, lastBand = bandCount - 1;
+        if (c0 & c1 & c2) {
+            ++stats.outside;
+            continue;
+        }
+        if ((c0 | c1 | c2) == 0) {
+            if (setup.cull == Cull::BackFaces &&
+                !(raster_detail::signedArea(sv[tri.x], sv[tri.y], sv[tri.z]) < 0.0)) {
+                ++stats.culled;
+                continue;
+            }
+            const double yMin = std::min({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
+            const double yMax = std::max({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
+            const int rowBegin = std::max(0, static_cast<int>(std::ceil(yMin - 0.5)));
+            const int rowEnd = std::min(height, static_cast<int>(std::ceil(yMax - 0.5)));
+            if (rowBegin >= rowEnd) continue;  // between two rows of pixel centres
+            firstBand = rowBegin / bandHeight;
+            lastBand = (rowEnd - 1) / bandHeight;
+        }
+        for (int b = firstBand; b <= lastBand; ++b)
+            setup.bins[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(t));
+    }
+}
+
+// The fragment shaders. `visibility(l)` is light l's shadow-map value at the fragment.
+template <typename Visibility>
+Color shadeFlat(const MeshSetup& setup, int lightCount, int triangle, bool front,
+                Visibility&& visibility) {
+    const std::size_t perFace = static_cast<std::size_t>(1 + lightCount);
+    const Color* face = setup.faceColors.data() +
+                        (2 * static_cast<std::size_t>(triangle) + (front ? 0 : 1)) * perFace;
+    Color L = face[0];
+    for (int l = 0; l < lightCount; ++l)
+        if (maxComponent(face[1 + l]) > 0.0) L += visibility(l) * face[1 + l];
+    return L;
+}
+
+template <typename Visibility>
+Color shadeGouraud(const double* a, int lightCount, Visibility&& visibility) {
+    Color L(a[3], a[4], a[5]);
+    for (int l = 0; l < lightCount; ++l) {
+        const Color c(a[6 + 3 * l], a[7 + 3 * l], a[8 + 3 * l]);
+        if (maxComponent(c) > 0.0) L += visibility(l) * c;
+    }
+    return L;
+}
+
+// Phong: the shading layer at the interpolated normal, as the ray tracer evaluates a hit.
+template <typename Visibility>
+Color shadePhong(const FrameSetup& frame, const Material& material, const double* a, const Vec3& ng,
+                 bool front, bool smooth, Visibility&& visibility) {
+    ShadingPoint point;
+    point.p = point.pSmooth = Vec3(a[0], a[1], a[2]);
+    point.ng = ng;
+    Vec3 ns(a[3], a[4], a[5]);
+    const double length = glm::length(ns);
+    ns = length > 0.0 ? ns / length : ng;
+    point.ns = glm::dot(ns, ng) < 0.0 ? -ns : ns;
+    point.front = front;
+    point.smooth = smooth;
+    const Vec3 wo = glm::normalize(frame.eye - point.p);
+    const Bsdf bsdf = evalMaterial(material, point, frame.shading);
+    return directLight(
+        frame.lights, point, bsdf, wo,
+        [&](std::size_t l, const LightContribution&) {
+            return Color(visibility(static_cast<int>(l)));
+        },
+        unlitColor(frame, material, point, bsdf));
+}
+
 }  // namespace
 
 RasterResult renderRaster(const Scene& scene, const RasterOptions& options) {
@@ -123,177 +342,37 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     RasterResult result;
     RasterStats& stats = result.stats;
+    const FrameSetup frame(scene, camera.position);
+    const int lightCount = frame.lightCount();
 
-    std::vector<const Light*> lights;
-    for (const Light& l : scene.lights)
-        if (l.type != LightType::Ambient) lights.push_back(&l);
-    const int lightCount = static_cast<int>(lights.size());
-    const Color ambient = ambientIntensity(scene.lights);
-
-    // Shadow maps: one per direct light, over every mesh that blocks light.
     auto stageStart = std::chrono::steady_clock::now();
-    std::vector<std::unique_ptr<ShadowMap>> shadowMaps(lights.size());
-    if (options.shadows && !meshes.empty()) {
-        std::vector<bool> casts(meshes.size());
-        for (std::size_t m = 0; m < meshes.size(); ++m) {
-            const Material& material =
-                scene.materials[static_cast<std::size_t>(meshes[m].material)];
-            casts[m] = !(material.type == MaterialType::Dielectric && material.shadowTransmission);
-        }
-        arena.execute([&] {
-            tbb::parallel_for(std::size_t{0}, lights.size(), [&](std::size_t l) {
-                shadowMaps[l] =
-                    std::make_unique<ShadowMap>(*lights[l], meshes, casts, options.shadowMaps);
-            });
-        });
-        for (const auto& map : shadowMaps)
-            stats.shadowViews += static_cast<int>(map->views().size());
-    }
+    const std::vector<std::unique_ptr<ShadowMap>> shadowMaps =
+        renderShadowMaps(frame, meshes, options, arena);
+    for (const auto& map : shadowMaps)
+        if (map) stats.shadowViews += static_cast<int>(map->views().size());
     stats.shadowSeconds = secondsSince(stageStart);
     stageStart = std::chrono::steady_clock::now();
 
-    // Camera projection; near and far from the bounds unless given.
-    const BoundingSphere bounds = boundingSphere(meshes);
-    const double distance = glm::length(bounds.center - camera.position);
-    double zFar = options.zFar > 0.0 ? options.zFar : (distance + bounds.radius) * 1.01 + 1e-6;
-    double zNear = options.zNear > 0.0 ? options.zNear
-                                       : std::max(zFar * 1e-5, (distance - bounds.radius) * 0.99);
-    if (!(zNear < zFar))
-        throw UserError("raster: the near plane (" + std::to_string(zNear) +
-                        " m) must be closer than the far plane (" + std::to_string(zFar) + " m)");
-    const Mat4 clipFromWorld = camera.clipFromView(zNear, zFar) * camera.viewFromWorld();
+    const Mat4 clipFromWorld = cameraClipFromWorld(camera, meshes, options);
     const Viewport screen{width, height};
     const bool perspective = options.interpolation == Interpolation::Perspective;
     const Shading shading = options.shading;
     const int k = attributeCount(shading, lightCount);
-    const std::size_t stride = static_cast<std::size_t>(k);
-    const Vec3 eye = camera.position;
 
     // Bands of rows drawn in parallel; each triangle is binned into the bands it spans.
     const int bandCount = std::max(1, std::min(height / 8, 8 * arena.max_concurrency()));
     const int bandHeight = (height + bandCount - 1) / bandCount;
 
-    // Vertex stage: clip positions, and the attributes each shading mode interpolates.
     std::vector<MeshSetup> setups(meshes.size());
     for (std::size_t m = 0; m < meshes.size(); ++m) {
         const RasterMesh& mesh = meshes[m];
-        const Material& material = scene.materials[static_cast<std::size_t>(mesh.material)];
         MeshSetup& setup = setups[m];
         setup.vertices.transform(clipFromWorld, mesh.positions, screen);
-        // One-sided: a closed surface seen from outside (the camera not in its bounds).
-        bool cameraOutside = true;
-        if (mesh.closed) {
-            Vec3 lo(std::numeric_limits<double>::infinity()),
-                hi(-std::numeric_limits<double>::infinity());
-            for (const Vec3& p : mesh.positions) {
-                lo = glm::min(lo, p);
-                hi = glm::max(hi, p);
-            }
-            cameraOutside = glm::any(glm::lessThan(eye, lo)) || glm::any(glm::greaterThan(eye, hi));
-        }
-        const bool oneSided = options.backFaceCulling && mesh.closed && cameraOutside;
-        setup.cull = oneSided ? Cull::BackFaces : Cull::None;
-        const Color base = material.emission + reflectAmbient(material, ambient);
-        const std::size_t n = mesh.positions.size();
-        setup.front.resize(n * stride);
-        if (shading == Shading::Gouraud && !oneSided) setup.back.resize(n * stride);
-        arena.execute([&] {
-            tbb::parallel_for(
-                tbb::blocked_range<std::size_t>(0, n, 4096),
-                [&](const tbb::blocked_range<std::size_t>& r) {
-                    for (std::size_t v = r.begin(); v != r.end(); ++v) {
-                        const Vec3& p = mesh.positions[v];
-                        double* a = setup.front.data() + v * stride;
-                        a[0] = p.x, a[1] = p.y, a[2] = p.z;
-                        if (shading == Shading::Phong) {
-                            const Vec3& nv = mesh.normals[v];
-                            a[3] = nv.x, a[4] = nv.y, a[5] = nv.z;
-                        } else if (shading == Shading::Gouraud) {
-                            // Light the vertex: the lecture's I at the vertex normal, each channel.
-                            const Vec3 wo = glm::normalize(eye - p);
-                            for (int side = 0; side < (setup.back.empty() ? 1 : 2); ++side) {
-                                double* out = (side == 0 ? setup.front.data() : setup.back.data()) +
-                                              v * stride;
-                                const Vec3 nv = side == 0 ? mesh.normals[v] : -mesh.normals[v];
-                                out[0] = p.x, out[1] = p.y, out[2] = p.z;
-                                out[3] = base.r, out[4] = base.g, out[5] = base.b;
-                                for (int l = 0; l < lightCount; ++l) {
-                                    const Color c =
-                                        lightTerm(scene, *lights[static_cast<std::size_t>(l)],
-                                                  material, p, nv, wo);
-                                    out[6 + 3 * l] = c.r, out[7 + 3 * l] = c.g,
-                                                out[8 + 3 * l] = c.b;
-                                }
-                            }
-                        }
-                    }
-                });
-        });
-        if (shading == Shading::Flat) {
-            // One colour per face and side, from the face normal at the centroid.
-            const std::size_t perFace = static_cast<std::size_t>(1 + lightCount);
-            const int sides = oneSided ? 1 : 2;
-            setup.faceColors.resize(mesh.triangles.size() * 2 * perFace);
-            arena.execute([&] {
-                tbb::parallel_for(std::size_t{0}, mesh.triangles.size(), [&](std::size_t t) {
-                    const glm::uvec3 tri = mesh.triangles[t];
-                    const Vec3 centroid =
-                        (mesh.positions[tri.x] + mesh.positions[tri.y] + mesh.positions[tri.z]) /
-                        3.0;
-                    const Vec3 wo = glm::normalize(eye - centroid);
-                    for (int side = 0; side < sides; ++side) {
-                        const Vec3 nf = side == 0 ? mesh.faceNormals[t] : -mesh.faceNormals[t];
-                        Color* out = setup.faceColors.data() +
-                                     (2 * t + static_cast<std::size_t>(side)) * perFace;
-                        out[0] = base;
-                        for (int l = 0; l < lightCount; ++l)
-                            out[1 + l] = lightTerm(scene, *lights[static_cast<std::size_t>(l)],
-                                                   material, centroid, nf, wo);
-                    }
-                });
-            });
-        }
-        if (shading == Shading::Phong) {
-            setup.smooth.resize(mesh.triangles.size());
-            for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-                const glm::uvec3 tri = mesh.triangles[t];
-                const Vec3& nf = mesh.faceNormals[t];
-                setup.smooth[t] = mesh.normals[tri.x] != nf || mesh.normals[tri.y] != nf ||
-                                  mesh.normals[tri.z] != nf;
-            }
-        }
-        // Binning, in triangle order. Triangles entirely outside the frustum and back
-        // faces of one-sided meshes are dropped here, once, rather than in every band;
-        // the counts are made here too, so they do not depend on the number of bands.
-        setup.bins.assign(static_cast<std::size_t>(bandCount), {});
-        const auto& codes = setup.vertices.outcodes;
-        const auto& sv = setup.vertices.screen;
-        stats.triangles += static_cast<long long>(mesh.triangles.size());
-        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-            const glm::uvec3 tri = mesh.triangles[t];
-            const std::uint32_t c0 = codes[tri.x], c1 = codes[tri.y], c2 = codes[tri.z];
-            int firstBand = 0, lastBand = bandCount - 1;
-            if (c0 & c1 & c2) {
-                ++stats.outside;
-                continue;
-            }
-            if ((c0 | c1 | c2) == 0) {
-                if (setup.cull == Cull::BackFaces &&
-                    !(raster_detail::signedArea(sv[tri.x], sv[tri.y], sv[tri.z]) < 0.0)) {
-                    ++stats.culled;
-                    continue;
-                }
-                const double yMin = std::min({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
-                const double yMax = std::max({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
-                const int rowBegin = std::max(0, static_cast<int>(std::ceil(yMin - 0.5)));
-                const int rowEnd = std::min(height, static_cast<int>(std::ceil(yMax - 0.5)));
-                if (rowBegin >= rowEnd) continue;  // between two rows of pixel centres
-                firstBand = rowBegin / bandHeight;
-                lastBand = (rowEnd - 1) / bandHeight;
-            }
-            for (int b = firstBand; b <= lastBand; ++b)
-                setup.bins[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(t));
-        }
+        setup.cull = isOneSided(mesh, frame.eye, options) ? Cull::BackFaces : Cull::None;
+        vertexAttributes(frame, mesh, shading, arena, setup);
+        if (shading == Shading::Flat) faceColors(frame, mesh, arena, setup);
+        if (shading == Shading::Phong) smoothFaces(mesh, setup);
+        binTriangles(mesh, bandCount, bandHeight, height, setup, stats);
     }
 
     // Fill and shade, band by band.
@@ -319,10 +398,8 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         for (std::size_t m = 0; m < meshes.size(); ++m) {
             const RasterMesh& mesh = meshes[m];
             const MeshSetup& setup = setups[m];
-            const Material& material = scene.materials[static_cast<std::size_t>(mesh.material)];
-            const Color base = material.emission + reflectAmbient(material, ambient);
+            const Material& material = frame.material(mesh);
             const std::vector<std::uint32_t>& bin = setup.bins[static_cast<std::size_t>(band)];
-            const std::size_t perFace = static_cast<std::size_t>(1 + lightCount);
             auto fragment = [&](int x, int y, double z, const double* a, int triangle, bool front) {
                 const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
                 if (options.recordCoverage) ++result.fragmentCount[pixel];
@@ -341,41 +418,18 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                     return map ? map->visibility(p, sideNormal) : 1.0;
                 };
                 Color L(0.0);
-                if (shading == Shading::Flat) {
-                    const Color* face =
-                        setup.faceColors.data() +
-                        (2 * static_cast<std::size_t>(triangle) + (front ? 0 : 1)) * perFace;
-                    L = face[0];
-                    for (int l = 0; l < lightCount; ++l)
-                        if (maxComponent(face[1 + l]) > 0.0) L += visibility(l) * face[1 + l];
-                } else if (shading == Shading::Gouraud) {
-                    L = Color(a[3], a[4], a[5]);
-                    for (int l = 0; l < lightCount; ++l) {
-                        const Color c(a[6 + 3 * l], a[7 + 3 * l], a[8 + 3 * l]);
-                        if (maxComponent(c) > 0.0) L += visibility(l) * c;
-                    }
-                } else {
-                    // Phong: the model at the interpolated normal, with the ray tracer's side
-                    // rules.
-                    Vec3 ns(a[3], a[4], a[5]);
-                    const double length = glm::length(ns);
-                    ns = length > 0.0 ? ns / length : ng;
-                    if (glm::dot(ns, ng) < 0.0) ns = -ns;
-                    const Vec3 n = front ? ns : -ns;
-                    const Vec3 wo = glm::normalize(eye - p);
-                    const bool smoothFace = setup.smooth[static_cast<std::size_t>(triangle)] != 0;
-                    L = base;
-                    for (int l = 0; l < lightCount; ++l) {
-                        const auto sample = illuminate(*lights[static_cast<std::size_t>(l)], p);
-                        // As the ray tracer: on a smooth triangle the shading normal alone
-                        // says whether the light is above the surface; on a flat one the face too.
-                        if (!sample || glm::dot(sample->wi, n) <= 0.0) continue;
-                        if (!smoothFace && glm::dot(sample->wi, sideNormal) <= 0.0) continue;
-                        const double v = visibility(l);
-                        if (v > 0.0)
-                            L += v * reflectDirect(scene.model, material, n, wo, sample->wi,
-                                                   sample->incident);
-                    }
+                switch (shading) {
+                    case Shading::Flat:
+                        L = shadeFlat(setup, lightCount, triangle, front, visibility);
+                        break;
+                    case Shading::Gouraud:
+                        L = shadeGouraud(a, lightCount, visibility);
+                        break;
+                    case Shading::Phong:
+                        L = shadePhong(frame, material, a, ng, front,
+                                       setup.smooth[static_cast<std::size_t>(triangle)] != 0,
+                                       visibility);
+                        break;
                 }
                 result.image.set(x, y, L);
             };

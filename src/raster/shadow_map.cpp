@@ -98,15 +98,16 @@ BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes) {
 
 ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
                      const std::vector<bool>& castsShadow, const ShadowMapOptions& options)
-    : light_(light), options_(options) {
-    SNELL_CHECK(light.type != LightType::Ambient);
+    : options_(options) {
+    SNELL_CHECK(light.type() != LightType::Ambient);
     SNELL_CHECK(options.size >= 2);
     const BoundingSphere bounds = boundingSphere(meshes);
-    if (light.type == LightType::Distant) {
+    const SpotLight* spot = light.as<SpotLight>();
+    if (const auto* distant = light.as<DistantLight>()) {
         // Orthographic, along the beam, covering the bounding sphere.
         DepthView view;
         view.orthographic = true;
-        view.axis = light.direction;
+        view.axis = distant->direction;
         view.size = options.size;
         const double radius = std::max(bounds.radius, 1e-6) * 1.01;
         view.eye = bounds.center - view.axis * (2.0 * radius);
@@ -115,12 +116,14 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
             glm::lookAt(view.eye, view.eye + view.axis, anyPerpendicular(view.axis));
         view.texel = 2.0 * radius / options.size;
         views_.push_back(std::move(view));
-    } else if (light.type == LightType::Spot && light.cutoff <= radians(60.0)) {
-        const double fov = std::min(2.0 * light.cutoff * 1.05 + radians(1.0), radians(130.0));
-        views_.push_back(perspectiveView(light.position, light.direction,
-                                         anyPerpendicular(light.direction), fov, options.size,
+    } else if (spot && spot->cutoff <= radians(60.0)) {
+        position_ = spot->position;
+        const double fov = std::min(2.0 * spot->cutoff * 1.05 + radians(1.0), radians(130.0));
+        views_.push_back(perspectiveView(spot->position, spot->direction,
+                                         anyPerpendicular(spot->direction), fov, options.size,
                                          bounds));
     } else {
+        position_ = spot ? spot->position : light.as<PointLight>()->position;
         cube_ = true;
         // Faces +x, -x, +y, -y, +z, -z, each exactly the 90-degree pyramid around its axis.
         const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -128,7 +131,7 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
         const int faceSize = std::max(2, options.size / 2);
         for (int f = 0; f < 6; ++f)
             views_.push_back(
-                perspectiveView(light.position, axes[f], ups[f], radians(90.0), faceSize, bounds));
+                perspectiveView(position_, axes[f], ups[f], radians(90.0), faceSize, bounds));
     }
     tbb::parallel_for(std::size_t{0}, views_.size(),
                       [&](std::size_t i) { render(views_[i], meshes, castsShadow); });
@@ -136,7 +139,7 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
 
 const DepthView& ShadowMap::viewFor(const Vec3& p) const {
     if (!cube_) return views_[0];
-    const Vec3 d = p - light_.position;
+    const Vec3 d = p - position_;
     const Vec3 a = glm::abs(d);
     if (a.x >= a.y && a.x >= a.z) return views_[d.x >= 0.0 ? 0 : 1];
     if (a.y >= a.z) return views_[d.y >= 0.0 ? 2 : 3];

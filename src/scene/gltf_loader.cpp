@@ -182,7 +182,7 @@ struct Importer {
     Material convertMaterial(int index) {
         const tinygltf::Material* g =
             index >= 0 ? &model.materials[static_cast<std::size_t>(index)] : nullptr;
-        Material m;
+        Material m;  // material.h's defaults, then the glTF factors
         const std::string label =
             g ? (g->name.empty() ? "materials[" + std::to_string(index) + "]" : g->name)
               : std::string("default");
@@ -191,11 +191,12 @@ struct Importer {
             g ? factor3(g->pbrMetallicRoughness.baseColorFactor, Color(1.0)) : Color(1.0);
         const double roughness =
             std::clamp(g ? g->pbrMetallicRoughness.roughnessFactor : 1.0, 0.0, 1.0);
-        m.kd = glm::clamp(base, 0.0, 1.0);
-        m.ka = 0.1 * m.kd;
-        m.ks = 0.2 * (1.0 - roughness);
+        m.local.kd = glm::clamp(base, 0.0, 1.0);
+        m.local.ka = 0.1 * m.local.kd;
+        m.local.ks = 0.2 * (1.0 - roughness);
         const double alpha = roughness * roughness;
-        m.exponent = alpha > 0.0 ? std::clamp(2.0 / (alpha * alpha) - 2.0, 1.0, 10000.0) : 10000.0;
+        m.local.exponent =
+            alpha > 0.0 ? std::clamp(2.0 / (alpha * alpha) - 2.0, 1.0, 10000.0) : 10000.0;
         if (!g) return m;
 
         m.emission = glm::max(factor3(g->emissiveFactor, Color(0.0)), 0.0);
@@ -230,17 +231,21 @@ struct Importer {
             warn("material \"" + label +
                  "\": KHR_materials_volume (thickness, attenuation) not supported, ignored");
         if (transmission > 0.0) {
-            m.type = MaterialType::Dielectric;
-            m.ka = Color(0.0);
-            m.kd = Color(0.0);
-            m.transmittance = glm::clamp(base, 0.0, 1.0);
+            GlassMaterial glass;
+            glass.tint = glm::clamp(base, 0.0, 1.0);
             double ior = extensionNumber(g->extensions, "KHR_materials_ior", "ior", 1.5);
             if (!(ior >= 1.0 && ior <= 100.0)) {
                 warn("material \"" + label + "\": ior " + num(ior) +
                      " outside [1, 100], using 1.5");
                 ior = 1.5;
             }
-            m.ior = ior;
+            glass.ior = ior;
+            const LocalTerms local = m.local;
+            m.kind = glass;
+            m.local.ka = Color(0.0);  // glass has no diffuse term of its own
+            m.local.kd = Color(0.0);
+            m.local.ks = local.ks;
+            m.local.exponent = local.exponent;
             if (transmission < 1.0)
                 warn("material \"" + label + "\": transmissionFactor " + num(transmission) +
                      " rendered as a fully transmitting smooth dielectric");
@@ -427,17 +432,27 @@ struct Importer {
         Light l;
         l.name = g.name.empty() ? "lights[" + std::to_string(index) + "]" : g.name;
         const Color color = glm::max(factor3(g.color, Color(1.0)), 0.0);
-        l.intensity = color * std::max(g.intensity, 0.0);
+        const Color power = color * std::max(g.intensity, 0.0);
         const Mat3 linear(world);
-        l.position = Vec3(world * Vec4(0.0, 0.0, 0.0, 1.0));
+        const Vec3 position = Vec3(world * Vec4(0.0, 0.0, 0.0, 1.0));
         const Vec3 axis = linear * Vec3(0.0, 0.0, -1.0);
-        l.direction = glm::length(axis) > 0.0 ? glm::normalize(axis) : Vec3(0.0, 0.0, -1.0);
-        l.attenuation = Attenuation::InverseSquare;
+        const Vec3 direction =
+            glm::length(axis) > 0.0 ? glm::normalize(axis) : Vec3(0.0, 0.0, -1.0);
+        // KHR_lights_punctual: point and spot intensity in candela (lm/sr, taken as W/sr),
+        // directional in lux (lm/m^2, taken as W/m^2); inverse-square falloff.
         if (g.type == "point") {
-            l.type = LightType::Point;
+            PointLight p;
+            p.radiantIntensity = power;
+            p.position = position;
+            p.attenuation = Attenuation::InverseSquare;
+            l.kind = p;
         } else if (g.type == "spot") {
-            l.type = LightType::Spot;
-            l.falloff = SpotFalloff::Gltf;
+            SpotLight spot;
+            spot.radiantIntensity = power;
+            spot.position = position;
+            spot.attenuation = Attenuation::InverseSquare;
+            spot.direction = direction;
+            spot.falloff = SpotFalloff::Gltf;
             double outer = g.spot.outerConeAngle;
             double inner = g.spot.innerConeAngle;
             if (!(outer > 0.0 && outer <= kPi / 2)) {
@@ -450,10 +465,14 @@ struct Importer {
                      " not in [0, outerConeAngle), using 0");
                 inner = 0.0;
             }
-            l.cutoff = outer;
-            l.innerCone = inner;
+            spot.cutoff = outer;
+            spot.innerCone = inner;
+            l.kind = spot;
         } else if (g.type == "directional") {
-            l.type = LightType::Distant;
+            DistantLight d;
+            d.irradiance = power;
+            d.direction = direction;
+            l.kind = d;
         } else {
             warn("light \"" + l.name + "\": unknown type \"" + g.type + "\", skipped");
             return;
@@ -524,18 +543,12 @@ struct Importer {
         const Vec3 forward = glm::normalize(cam.target - cam.position);
         const Vec3 right = glm::normalize(glm::cross(forward, cam.up));
         const Vec3 up = glm::cross(right, forward);
-        Light sun;
-        sun.name = "default distant";
-        sun.type = LightType::Distant;
+        DistantLight sun;
         // From above, a little left of and behind the camera.
         sun.direction = glm::normalize(forward - 0.8 * up + 0.4 * right);
-        sun.intensity = Color(kPi);  // E = pi W/m^2: a white Lambertian face-on reads kd
-        Light ambient;
-        ambient.name = "default ambient";
-        ambient.type = LightType::Ambient;
-        ambient.intensity = Color(1.0);
-        out.scene.lights.push_back(sun);
-        out.scene.lights.push_back(ambient);
+        sun.irradiance = Color(kPi);  // E = pi W/m^2: a white Lambertian face-on reads kd
+        out.scene.lights.push_back(Light{"default distant", sun});
+        out.scene.lights.push_back(Light{"default ambient", AmbientLight{Color(1.0)}});
         warn(
             "no KHR_lights_punctual lights in the scene: added a distant light (irradiance pi "
             "W/m^2 from above the camera) and an ambient light (Ia = 1)");

@@ -4,24 +4,108 @@
 
 namespace snell {
 
+namespace {
+
+// Which materials the scene's objects use.
+std::vector<bool> materialsInUse(const Scene& scene) {
+    std::vector<bool> used(scene.materials.size(), false);
+    for (const Object& o : scene.objects) used[static_cast<std::size_t>(o.material)] = true;
+    return used;
+}
+
+}  // namespace
+
+const char* toString(Renderer r) {
+    switch (r) {
+        case Renderer::Whitted:
+            return "whitted";
+        case Renderer::Raster:
+            return "raster";
+        case Renderer::MonteCarlo:
+            return "mc";
+    }
+    return "?";
+}
+
+bool materialsReadSurfaceFrames(const Scene&) {
+    return false;  // no material parameter is textured yet
+}
+
+std::vector<std::string> rendererLimitations(const Scene& scene, Renderer renderer) {
+    std::vector<std::string> notes;
+    const std::vector<bool> used = materialsInUse(scene);
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        if (!used[i]) continue;
+        const Material& m = scene.materials[i];
+        const std::string name = "material \"" + m.name + "\"";
+        const GlassMaterial* glass = m.glass();
+        switch (renderer) {
+            case Renderer::Raster:
+                if (glass) {
+                    notes.push_back(name + " is " +
+                                    (m.type() == MaterialType::RoughGlass ? "rough " : "") +
+                                    "glass: refraction and Fresnel reflection need rays, so the "
+                                    "rasterizer draws it as an opaque surface with its own Ka, "
+                                    "Kd, Ks" +
+                                    (glass->shadowTransmission
+                                         ? ", and it casts no shadow (shadow_transmission)"
+                                         : ""));
+                } else if (m.type() == MaterialType::DiffuseTransmission) {
+                    notes.push_back(name +
+                                    " is diffuse transmission (milk glass): light through it "
+                                    "needs rays, so the rasterizer draws only its own Ka, Kd, Ks" +
+                                    (maxComponent(m.local.ka + m.local.kd) + m.local.ks > 0.0
+                                         ? ""
+                                         : ", which are zero: it is drawn black"));
+                } else if (maxComponent(m.mirror()) > 0.0) {
+                    notes.push_back(name +
+                                    " is a mirror (kr > 0): mirror recursion needs rays, so the "
+                                    "rasterizer draws only its local Ka, Kd, Ks terms");
+                }
+                break;
+            case Renderer::Whitted:
+                if (m.type() == MaterialType::RoughGlass)
+                    notes.push_back(name +
+                                    " is rough glass: the Whitted tracer draws it as smooth "
+                                    "glass (the microfacet spread needs --mode mc)");
+                else if (m.type() == MaterialType::DiffuseTransmission)
+                    notes.push_back(name +
+                                    " is diffuse transmission (milk glass): the Whitted tracer "
+                                    "draws the direct light it reflects and transmits, not the "
+                                    "light of other surfaces seen through it (needs --mode mc)");
+                break;
+            case Renderer::MonteCarlo:
+                break;
+        }
+    }
+    if (renderer == Renderer::Raster && scene.camera.samplesPerPixel > 1)
+        notes.push_back("spp = " + std::to_string(scene.camera.samplesPerPixel) +
+                        ": the rasterizer samples each pixel centre once (no antialiasing)");
+    if (renderer == Renderer::MonteCarlo && scene.model == ReflectionModel::Lecture)
+        notes.push_back(
+            "reflection_model \"lecture\": Monte Carlo evaluates opaque surfaces with the "
+            "physical model (Lambert and normalised Phong), which needs a radiometric BSDF");
+    return notes;
+}
+
 Plan makePlan(const Scene& scene) {
     Plan plan;
-    for (const Light& l : scene.lights) ++plan.lightsByType[static_cast<int>(l.type)];
+    for (const Light& l : scene.lights) ++plan.lightsByType[static_cast<int>(l.type())];
     const int directLights = plan.lightsByType[static_cast<int>(LightType::Point)] +
                              plan.lightsByType[static_cast<int>(LightType::Spot)] +
                              plan.lightsByType[static_cast<int>(LightType::Distant)];
-    std::vector<bool> materialUsed(scene.materials.size(), false);
-    for (const Object& o : scene.objects) materialUsed[static_cast<std::size_t>(o.material)] = true;
+    const std::vector<bool> materialUsed = materialsInUse(scene);
     bool anyMirror = false, anyGlass = false;
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         if (!materialUsed[i]) continue;
         const Material& m = scene.materials[i];
-        anyMirror |= maxComponent(m.kr) > 0.0;
-        anyGlass |= m.type == MaterialType::Dielectric || m.type == MaterialType::RoughDielectric;
+        anyMirror |= maxComponent(m.mirror()) > 0.0;
+        anyGlass |= m.isDielectric();
         plan.monteCarlo |=
-            m.type == MaterialType::RoughDielectric || m.type == MaterialType::DiffuseTransmission;
+            m.type() == MaterialType::RoughGlass || m.type() == MaterialType::DiffuseTransmission;
         plan.emission |= maxComponent(m.emission) > 0.0;
     }
+    plan.surfaceFrames = materialsReadSurfaceFrames(scene);
     const bool geometry = !scene.objects.empty();
     const bool recursion = scene.limits.maxDepth > 0;
 
@@ -83,35 +167,36 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
         os << ", material " << scene.materials[static_cast<std::size_t>(o.material)].name << "\n";
     }
     os << "lights: " << scene.lights.size() << " (";
-    const char* names[] = {"ambient", "point", "spot", "distant"};
-    for (int t = 0; t < 4; ++t) os << (t ? ", " : "") << plan.lightsByType[t] << " " << names[t];
+    for (int t = 0; t < kLightTypes; ++t)
+        os << (t ? ", " : "") << plan.lightsByType[t] << " " << toString(static_cast<LightType>(t));
     os << ")\n";
     for (const Light& l : scene.lights) {
-        os << "  " << toString(l.type);
-        if (l.type == LightType::Point || l.type == LightType::Spot)
-            os << ", attenuation " << toString(l.attenuation);
+        os << "  " << toString(l.type());
+        if (const auto* p = l.as<PointLight>()) os << ", attenuation " << toString(p->attenuation);
+        if (const auto* s = l.as<SpotLight>()) os << ", attenuation " << toString(s->attenuation);
         os << "\n";
     }
     os << "materials: " << scene.materials.size() << "\n";
     for (const Material& m : scene.materials) {
-        os << "  " << m.name << ": "
-           << (m.type == MaterialType::Dielectric ? "glass, ior " + std::to_string(m.ior)
-               : m.type == MaterialType::RoughDielectric
-                   ? "rough glass, ior " + std::to_string(m.ior) + ", roughness " +
-                         std::to_string(m.roughness)
-               : m.type == MaterialType::DiffuseTransmission ? std::string("diffuse transmission")
-                                                             : std::string("opaque"))
-           << ", kd " << m.kd << ", ks " << m.ks << ", n " << m.exponent << ", kr " << m.kr << "\n";
+        os << "  " << m.name << ": ";
+        if (const auto* g = m.as<GlassMaterial>()) os << "glass, ior " << std::to_string(g->ior);
+        if (const auto* r = m.as<RoughGlassMaterial>())
+            os << "rough glass, ior " << std::to_string(r->ior) << ", roughness "
+               << std::to_string(r->roughness);
+        if (m.type() == MaterialType::DiffuseTransmission) os << "diffuse transmission";
+        if (m.type() == MaterialType::Opaque) os << "opaque";
+        os << ", kd " << m.local.kd << ", ks " << m.local.ks << ", n " << m.local.exponent
+           << ", kr " << m.mirror() << "\n";
     }
     os << "stages:\n";
     for (const Stage& s : plan.stages)
         os << "  " << (s.used ? "[run]  " : "[skip] ") << s.name << ": " << s.reason << "\n";
-    // The rasterizer (render --mode raster) has no rays: docs/raster.md.
-    if (plan.mirrorReflection || plan.refraction)
-        os << "raster mode cannot draw:"
-           << (plan.mirrorReflection ? " mirror reflection (kr: local terms only)" : "")
-           << (plan.refraction ? " refraction (glass: drawn opaque with its Ka, Kd, Ks)" : "")
-           << "\n";
+    for (Renderer r : {Renderer::Whitted, Renderer::Raster, Renderer::MonteCarlo}) {
+        const std::vector<std::string> notes = rendererLimitations(scene, r);
+        if (notes.empty()) continue;
+        os << "--mode " << toString(r) << " draws differently:\n";
+        for (const std::string& note : notes) os << "  " << note << "\n";
+    }
 }
 
 }  // namespace snell

@@ -4,20 +4,6 @@
 
 namespace snell {
 
-const char* toString(LightType t) {
-    switch (t) {
-        case LightType::Ambient:
-            return "ambient";
-        case LightType::Point:
-            return "point";
-        case LightType::Spot:
-            return "spot";
-        case LightType::Distant:
-            return "distant";
-    }
-    return "?";
-}
-
 const char* toString(ShapeType t) {
     switch (t) {
         case ShapeType::Sphere:
@@ -28,22 +14,6 @@ const char* toString(ShapeType t) {
             return "quad";
         case ShapeType::Mesh:
             return "mesh";
-    }
-    return "?";
-}
-
-const char* toString(ReflectionModel m) {
-    return m == ReflectionModel::Lecture ? "lecture" : "physical";
-}
-
-const char* toString(Attenuation a) {
-    switch (a) {
-        case Attenuation::InverseSquare:
-            return "inverse_square";
-        case Attenuation::Lecture:
-            return "lecture";
-        case Attenuation::None:
-            return "none";
     }
     return "?";
 }

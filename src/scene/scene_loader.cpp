@@ -207,49 +207,66 @@ void readCamera(ObjectReader r, Camera& camera) {
 }
 
 // `shadowTransmissionDefault`: the scene's top-level "shadow_transmission" (false if absent),
-// which glass materials take unless they set their own.
+// which glass materials take unless they set their own. Defaults come from material.h.
 Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransmissionDefault) {
-    Material m;
+    const MaterialType type =
+        r.choice<MaterialType>("type", MaterialType::Opaque,
+                               {{"opaque", MaterialType::Opaque},
+                                {"glass", MaterialType::Glass},
+                                {"rough_glass", MaterialType::RoughGlass},
+                                {"diffuse_transmission", MaterialType::DiffuseTransmission}});
+    MaterialKind kind;
+    switch (type) {
+        case MaterialType::Opaque:
+            kind = OpaqueMaterial{};
+            break;
+        case MaterialType::Glass:
+            kind = GlassMaterial{};
+            break;
+        case MaterialType::RoughGlass:
+            kind = RoughGlassMaterial{};
+            break;
+        case MaterialType::DiffuseTransmission:
+            kind = DiffuseTransmissionMaterial{};
+            break;
+    }
+    Material m = makeMaterial(std::move(kind));
     m.name = name;
-    m.shadowTransmission = shadowTransmissionDefault;
-    m.type = r.choice<MaterialType>("type", MaterialType::Opaque,
-                                    {{"opaque", MaterialType::Opaque},
-                                     {"glass", MaterialType::Dielectric},
-                                     {"rough_glass", MaterialType::RoughDielectric},
-                                     {"diffuse_transmission", MaterialType::DiffuseTransmission}});
-    const bool rough = m.type == MaterialType::RoughDielectric;
-    const bool milk = m.type == MaterialType::DiffuseTransmission;
-    // Rough glass refracts like glass (ior, transmittance, a medium inside); only its
-    // interface is a microfacet one (materials/rough_dielectric.h).
-    const bool glass = m.type == MaterialType::Dielectric || rough;
-    if (glass || milk) {  // glass defaults: no diffuse or ambient term of its own
-        m.ka = Color(0.0);
-        m.kd = Color(0.0);
-    }
-    m.ka = r.color("ka", m.ka, 1.0);
-    m.kd = r.color("kd", m.kd, 1.0);
-    m.ks = r.number("ks", m.ks, 0.0, 1.0, "a scalar specular reflectance");
-    m.exponent = r.number("n", m.exponent, 0.0, 1e6, "a Phong exponent");
-    m.kr = r.color("kr", m.kr, 1.0);
+    LocalTerms& local = m.local;
+    local.ka = r.color("ka", local.ka, 1.0);
+    local.kd = r.color("kd", local.kd, 1.0);
+    local.ks = r.number("ks", local.ks, 0.0, 1.0, "a scalar specular reflectance");
+    local.exponent = r.number("n", local.exponent, 0.0, 1e6, "a Phong exponent");
     m.emission = r.color("emission", m.emission);
-    if (glass || r.has("ior")) {
-        m.ior = r.number("ior", m.ior, 1.0, 100.0, "an index of refraction");
-        m.transmittance = r.color("transmittance", m.transmittance, 1.0);
-        m.shadowTransmission = r.boolean("shadow_transmission", m.shadowTransmission);
-        if (!glass) r.failAt("ior", "\"ior\" needs \"type\": \"glass\" or \"rough_glass\"");
+    // Keys of one type given to another are errors, not silently ignored.
+    auto only = [&](const char* key, bool allowed, const char* types) {
+        if (!allowed && r.has(key))
+            r.failAt(key, std::string("\"") + key + "\" needs \"type\": " + types);
+    };
+    only("kr", type == MaterialType::Opaque, "\"opaque\" (glass reflects by Fresnel)");
+    only("ior", m.isDielectric(), "\"glass\" or \"rough_glass\"");
+    only("roughness", type == MaterialType::RoughGlass, "\"rough_glass\"");
+    only("reflectance", type == MaterialType::DiffuseTransmission, "\"diffuse_transmission\"");
+    only("shadow_transmission", m.isDielectric(), "\"glass\" or \"rough_glass\"");
+    only("transmittance", type != MaterialType::Opaque,
+         "\"glass\", \"rough_glass\" or \"diffuse_transmission\"");
+    if (auto* opaque = m.as<OpaqueMaterial>()) opaque->kr = r.color("kr", opaque->kr, 1.0);
+    GlassMaterial* glass = m.as<GlassMaterial>();
+    if (auto* rough = m.as<RoughGlassMaterial>()) {
+        rough->roughness = r.number("roughness", rough->roughness, 0.0, 1.0,
+                                    "a roughness (GGX alpha = roughness^2)");
+        glass = rough;
     }
-    if (rough || r.has("roughness")) {
-        if (!rough) r.failAt("roughness", "\"roughness\" needs \"type\": \"rough_glass\"");
-        m.roughness =
-            r.number("roughness", m.roughness, 0.0, 1.0, "a roughness (GGX alpha = roughness^2)");
+    if (glass) {
+        glass->ior = r.number("ior", glass->ior, 1.0, 100.0, "an index of refraction");
+        glass->tint = r.color("transmittance", glass->tint, 1.0);
+        glass->shadowTransmission = r.boolean("shadow_transmission", shadowTransmissionDefault);
     }
-    if (milk || r.has("reflectance")) {
-        if (!milk)
-            r.failAt("reflectance", "\"reflectance\" needs \"type\": \"diffuse_transmission\"");
-        m.transmittance = r.color("transmittance", Color(0.8), 1.0);
-        m.reflectance = r.color("reflectance", m.reflectance, 1.0);
+    if (auto* milk = m.as<DiffuseTransmissionMaterial>()) {
+        milk->transmittedFraction = r.color("transmittance", milk->transmittedFraction, 1.0);
+        milk->reflectedFraction = r.color("reflectance", milk->reflectedFraction, 1.0);
         for (int c = 0; c < 3; ++c)
-            if (m.transmittance[c] + m.reflectance[c] > 1.0)
+            if (milk->transmittedFraction[c] + milk->reflectedFraction[c] > 1.0)
                 r.failAt("reflectance",
                          "transmittance + reflectance must not exceed 1 in any channel");
     }
@@ -424,41 +441,69 @@ Object readObject(ObjectReader r, const std::map<std::string, int>& materialInde
     return o;
 }
 
+// Defaults come from light.h; "color" tints the intensity or irradiance.
 Light readLight(ObjectReader r) {
-    Light l;
     if (!r.has("type")) r.fail("a light needs a \"type\" (ambient, point, spot or distant)");
-    l.type = r.choice<LightType>("type", LightType::Point,
-                                 {{"ambient", LightType::Ambient},
-                                  {"point", LightType::Point},
-                                  {"spot", LightType::Spot},
-                                  {"distant", LightType::Distant}});
+    const LightType type = r.choice<LightType>("type", LightType::Point,
+                                               {{"ambient", LightType::Ambient},
+                                                {"point", LightType::Point},
+                                                {"spot", LightType::Spot},
+                                                {"distant", LightType::Distant}});
+    Light l;
     l.name = r.string("name", "");
     const Color tint = r.color("color", Color(1.0));
-    const char* powerKey = l.type == LightType::Distant ? "irradiance" : "intensity";
-    l.intensity = tint * r.color(powerKey, Color(1.0));
-    if (l.type == LightType::Point || l.type == LightType::Spot) {
-        l.position = r.vec3("position", l.position, "a position in metres");
-        l.attenuation = r.choice<Attenuation>("attenuation", l.attenuation,
+    auto direction = [&](const Vec3& fallback) {
+        const Vec3 d = r.vec3("direction", fallback, "a direction");
+        if (glm::length(d) == 0.0) r.failAt("direction", "the direction must not be zero");
+        return glm::normalize(d);
+    };
+    auto readPoint = [&](PointLight& p) {
+        p.radiantIntensity = tint * r.color("intensity", p.radiantIntensity);
+        p.position = r.vec3("position", p.position, "a position in metres");
+        p.attenuation = r.choice<Attenuation>("attenuation", p.attenuation,
                                               {{"inverse_square", Attenuation::InverseSquare},
                                                {"lecture", Attenuation::Lecture},
                                                {"none", Attenuation::None}});
-        l.lectureK = r.number("k", l.lectureK, 0.0, kHuge, "a length K in metres");
-    }
-    if (l.type == LightType::Spot || l.type == LightType::Distant) {
-        const Vec3 d = r.vec3("direction", l.direction, "a direction");
-        if (glm::length(d) == 0.0) r.failAt("direction", "the direction must not be zero");
-        l.direction = glm::normalize(d);
-    }
-    if (l.type == LightType::Spot) {
-        l.cutoff =
-            radians(r.number("cutoff", degrees(l.cutoff), 0.0, 90.0, "a number of degrees", true));
-        l.falloff = r.choice<SpotFalloff>(
-            "falloff", l.falloff, {{"lecture", SpotFalloff::Lecture}, {"gltf", SpotFalloff::Gltf}});
-        l.falloffExponent =
-            r.number("exponent", l.falloffExponent, 0.0, 1e6, "a falloff exponent p");
-        l.innerCone = radians(r.number("inner_cone", 0.0, 0.0, 90.0, "a number of degrees"));
-        if (l.innerCone >= l.cutoff && l.falloff == SpotFalloff::Gltf)
-            r.failAt("inner_cone", "the inner cone must be narrower than the cutoff");
+        p.lectureK = r.number("k", p.lectureK, 0.0, kHuge, "a length K in metres");
+    };
+    switch (type) {
+        case LightType::Ambient: {
+            AmbientLight a;
+            a.intensity = tint * r.color("intensity", a.intensity);
+            l.kind = a;
+            break;
+        }
+        case LightType::Point: {
+            PointLight p;
+            readPoint(p);
+            l.kind = p;
+            break;
+        }
+        case LightType::Spot: {
+            SpotLight s;
+            readPoint(s);
+            s.direction = direction(s.direction);
+            s.cutoff = radians(
+                r.number("cutoff", degrees(s.cutoff), 0.0, 90.0, "a number of degrees", true));
+            s.falloff = r.choice<SpotFalloff>(
+                "falloff", s.falloff,
+                {{"lecture", SpotFalloff::Lecture}, {"gltf", SpotFalloff::Gltf}});
+            s.falloffExponent =
+                r.number("exponent", s.falloffExponent, 0.0, 1e6, "a falloff exponent p");
+            s.innerCone = radians(
+                r.number("inner_cone", degrees(s.innerCone), 0.0, 90.0, "a number of degrees"));
+            if (s.innerCone >= s.cutoff && s.falloff == SpotFalloff::Gltf)
+                r.failAt("inner_cone", "the inner cone must be narrower than the cutoff");
+            l.kind = s;
+            break;
+        }
+        case LightType::Distant: {
+            DistantLight d;
+            d.irradiance = tint * r.color("irradiance", d.irradiance);
+            d.direction = direction(d.direction);
+            l.kind = d;
+            break;
+        }
     }
     r.finish();
     return l;
@@ -495,7 +540,7 @@ Scene readScene(const json& root, const ParseContext& context) {
     }
     if (!materialIndex.count("default")) {
         materialIndex["default"] = static_cast<int>(scene.materials.size());
-        Material m;
+        Material m;  // material.h's defaults: opaque, grey
         m.name = "default";
         scene.materials.push_back(m);
     }

@@ -42,10 +42,10 @@ struct PlateScene {
 
     PlateScene(const Plate& p, double side) : plate(p), halfSide(side) {
         const Frame frame = Frame::fromNormal(glm::normalize(p.normal));
-        Material glass;
+        GlassMaterial plateGlass;
+        plateGlass.ior = p.ior;
+        Material glass = makeMaterial(plateGlass);
         glass.name = "plate";
-        glass.type = MaterialType::Dielectric;
-        glass.ior = p.ior;
         scene.source = "<validation plate>";
         scene.outsideIor = p.outsideIor;
         scene.materials.push_back(glass);

@@ -1,9 +1,11 @@
 #pragma once
-// Monte Carlo radiance estimator for frosted and milk glass (issue 5): one random path
-// per call, through smooth, rough (GGX, materials/rough_dielectric.h) and diffusely
-// transmitting (materials/diffuse_transmission.h) interfaces.
+// Monte Carlo radiance estimator for frosted and milk glass: one random path per call,
+// through smooth, rough (GGX, materials/rough_dielectric.h) and diffusely transmitting
+// (materials/diffuse_transmission.h) interfaces. Materials become BSDFs under
+// BsdfScope::Full (materials/bsdf.h); direct light follows shading/direct_light.h, the
+// rule every renderer uses.
 //
-// Conventions (DESIGN.md): directions point away from the surface (wo toward where the
+// Conventions (docs/design.md): directions point away from the surface (wo toward where the
 // path came from); geometric normals point out of objects and alone decide which side a
 // path is on (inside or outside the glass); shading normals only orient the BSDF frame.
 // At a crossing eta = n_transmitted / n_incident; radiance scales by 1 / eta^2.
@@ -16,7 +18,8 @@
 //               scatter no diffuse indirect light: as in the Whitted tracer, so that a
 //               smooth-glass MC render converges to the Whitted image.
 //   glass       smooth dielectric: reflect with probability F, else refract (weight
-//               transmittance / eta^2). Also used for rough glass with
+//               transmittance / eta^2), about the shading normal as in the Whitted
+//               tracer (splitDielectric). Also used for rough glass with
 //               effectivelySmooth(alpha) and for index-matched interfaces (eta = 1).
 //   rough_glass NEE through the microfacet BSDF (reflection and transmission: a light
 //               on the far side is seen through the frosted surface), then a
@@ -34,6 +37,7 @@
 
 #include "snell/accel/accel.h"
 #include "snell/integrators/ray_counts.h"
+#include "snell/materials/bsdf.h"
 #include "snell/sampling/rng.h"
 #include "snell/scene/scene.h"
 
@@ -62,15 +66,11 @@ class PathTracer {
     const PathOptions& options() const { return options_; }
 
   private:
-    // Light from the point/spot/distant lights reflected or transmitted at `p` toward wo,
-    // for a BSDF given as a callback f(wi) (colour, cosine included).
-    template <typename Bsdf>
-    Color nextEvent(const Vec3& p, const Vec3& ng, double featureSize, Bsdf&& f,
-                    PathContext& context) const;
-
     const Scene& scene_;
     const Accel& accel_;
     PathOptions options_;
+    ShadingContext shading_;
+    bool surfaceFrames_ = false;  // a material reads uv (materialsReadSurfaceFrames)
     Color ambient_;
     std::vector<const Light*> directLights_;
 };

@@ -4,56 +4,32 @@
 // a depth limit and a throughput cutoff (Whitted 1980, "An Improved Illumination
 // Model for Shaded Display").
 //
-// Conventions (DESIGN.md): directions point away from the surface (wo toward the
+// Conventions (docs/design.md): directions point away from the surface (wo toward the
 // viewer); geometric normals point out of objects and alone decide which side a ray is
 // on; shading normals only bend directions. At a dielectric interface eta = n_t / n_i
 // and radiance scales by T / eta^2. Which medium a ray is in is tracked per path by a
 // MediumStack (nested dielectrics, Schmidt and Budge 2002); docs/refraction.md
-// describes the rules, shadow rays through glass and the stiff cases.
-#include <array>
+// describes the rules, shadow rays through glass and the stiff cases. Materials become
+// BSDFs under BsdfScope::Specular (materials/bsdf.h) and direct light follows
+// shading/direct_light.h, as in every renderer.
 #include <cstdint>
 #include <vector>
 
 #include "snell/accel/accel.h"
 #include "snell/accel/refine.h"
+#include "snell/integrators/medium_stack.h"
 #include "snell/integrators/ray_counts.h"
+#include "snell/materials/bsdf.h"
 #include "snell/scene/plan.h"
 
 namespace snell {
 
-// The dielectric objects a ray path is inside, innermost last (Schmidt and Budge 2002,
-// "Simple Nested Dielectrics in Ray Traced Images", JGT 7(2)): the innermost medium
-// decides the index, so overlapping objects resolve to the one entered last, and a face of
-// an object the path is inside but not innermost in is no interface at all (eta = 1).
-// A fixed capacity keeps it on the stack; deeper nesting drops the outermost entry.
-struct MediumStack {
-    static constexpr int kCapacity = 8;
-    struct Entry {
-        int object = -1;   // index into Scene::objects
-        double ior = 1.0;  // its index of refraction
-    };
-    std::array<Entry, kCapacity> entries{};
-    int size = 0;
-    double outsideIor = 1.0;  // the medium around every object (Scene::outsideIor)
+struct BenchProbe;  // src/integrators/bench_probe.h: what `snell bench` measures
 
-    // Index of the medium the ray travels in.
-    double ior() const {
-        return size > 0 ? entries[static_cast<std::size_t>(size - 1)].ior : outsideIor;
-    }
-    bool contains(int object) const;
-    // The stack after crossing into `object` / out of it (unchanged if it was not inside).
-    MediumStack entered(int object, double ior) const;
-    MediumStack left(int object) const;
-};
-
-// Per-thread state of one render: counters and, for `snell bench`, the rays traced
-// and the time spent on each ray kind.
+// Per-thread state of one render: counters, and the bench's probe when it measures.
 struct TraceContext {
     RayCounts counts;
-    std::vector<RecordedRay>* recorded = nullptr;  // when non-null, every ray is appended
-    bool timed = false;  // measure each ray kind's own time (its query and its shading)
-    std::array<std::uint64_t, kRayKinds> ticksByKind{};
-    std::uint64_t childTicks = 0;  // bookkeeping of the timer: ticks of nested rays
+    BenchProbe* bench = nullptr;  // non-null only in `snell bench`
     // Diagnostics for the stiff-case tests (docs/refraction.md).
     std::uint64_t selfHits = 0;         // secondary rays that found the surface they left
     std::uint64_t shadowsBlocked = 0;   // shadow rays that found something in the way
@@ -61,9 +37,6 @@ struct TraceContext {
     std::uint64_t totalInternalReflections = 0;
     std::uint64_t mediaOverflows = 0;  // paths nested deeper than MediumStack::kCapacity
 };
-
-// A cheap monotonic tick counter for the timed bench run (TSC on x86-64).
-std::uint64_t readTicks();
 
 struct WhittedOptions {
     // Shadow rays from meshes with vertex normals start at Hanika's smooth-surface point
@@ -114,24 +87,18 @@ class WhittedIntegrator {
         double featureSize = 0.0;
         Color transmittance{1.0};  // product over the faces crossed
     };
-    // Starts and stops timing one ray of `kind`; its nested rays' time is excluded.
-    struct KindTimer {
-        TraceContext& context;
-        RayKind kind;
-        std::uint64_t start = 0, savedChildTicks = 0;
-        KindTimer(TraceContext& c, RayKind k);
-        ~KindTimer();
-    };
     Ray spawn(const SurfaceHit& hit, const Vec3& point, const Vec3& sideNormal,
               const Vec3& dir) const;
+    template <typename Probe>
     Color trace(const Ray& ray, RayKind kind, int depth, const Color& throughput,
-                const MediumStack& media, TraceContext& context) const;
-    // Ambient plus every direct light that is not shadowed, by the scene's model.
-    Color directLight(const SurfaceHit& hit, const Material& material, const Vec3& wo,
-                      const Vec3& n, const Vec3& sideNormal, TraceContext& context) const;
-    Color dielectric(const Ray& ray, const SurfaceHit& hit, const Material& material, int depth,
-                     const Color& throughput, const MediumStack& media,
-                     TraceContext& context) const;
+                const MediumStack& media, TraceContext& context, Probe& probe) const;
+    template <typename Probe>
+    Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point, int depth,
+                     const Color& throughput, const MediumStack& media, TraceContext& context,
+                     Probe& probe) const;
+    template <typename Probe>
+    Color transmission(const Vec3& origin, const Vec3& dir, double distance, TraceContext& context,
+                       Probe& probe) const;
     Interface crossInterface(const Ray& ray, const SurfaceHit& hit, const MediumStack& media,
                              TraceContext& context) const;
     bool isSelfHit(const Ray& ray, const SurfaceHit& hit) const;
@@ -140,6 +107,7 @@ class WhittedIntegrator {
     const Accel& accel_;
     const Plan& plan_;
     WhittedOptions options_;
+    ShadingContext shading_;
     Color ambient_;
     std::vector<const Light*> directLights_;
     int dielectricObjects_ = 0;

@@ -36,6 +36,7 @@ struct RasterMesh {
         false;  // a closed surface (sphere, box, or a mesh whose every edge has two faces)
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;  // per vertex, unit
+    std::vector<Vec2> uvs;      // per vertex, the shape's parameterisation; empty if it has none
     std::vector<glm::uvec3> triangles;
     std::vector<Vec3> faceNormals;  // per triangle, unit, from the winding
 };
@@ -44,10 +45,11 @@ struct RasterMesh {
 // FromMesh). Vertices at the same position are welded first, so a mesh that repeats
 // vertices still averages across its faces; a face contributes to a corner only when
 // its normal is within `creaseAngle` of that corner's face, so box edges stay sharp.
-// The result has one vertex per distinct (position, normal).
+// The result has one vertex per distinct (position, normal, uv); `uvs` (one per position,
+// or empty) are carried to the vertices.
 RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                                 const std::vector<glm::uvec3>& triangles, VertexNormals weighting,
-                                double creaseAngle);
+                                double creaseAngle, const std::vector<Vec2>& uvs = {});
 
 // Whether every edge (after welding equal positions) is shared by exactly two faces
 // that traverse it in opposite directions.

@@ -8,8 +8,9 @@
 // projection; Gouraud lights the vertices here) -> clipping in homogeneous coordinates
 // (clip.h) -> perspective divide and viewport -> back-face culling of closed objects ->
 // scanline fill with the top-left rule -> z-buffer -> fragment shading, with shadow
-// maps (shadow_map.h) masking each light. Shading calls illuminate() and
-// reflectDirect(): the code the ray tracer calls.
+// maps (shadow_map.h) masking each light. Shading goes through the shading layer under
+// BsdfScope::Local (materials/bsdf.h, shading/direct_light.h): the code the ray tracer
+// calls. What it draws differently is rendererLimitations(scene, Renderer::Raster).
 //
 // Parallel over bands of rows with TBB; each band draws every triangle in scene order
 // into its own rows, so the image does not depend on the thread count.
@@ -73,10 +74,6 @@ RasterResult renderRaster(const Scene& scene, const RasterOptions& options);
 // Renders already tessellated meshes (tessellateScene(scene, options.tessellation)).
 RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& meshes,
                           const RasterOptions& options);
-
-// What the rasterizer draws differently from the ray tracer in this scene (mirror
-// recursion, refraction, ...), one sentence each; empty when nothing differs.
-std::vector<std::string> rasterLimitations(const Scene& scene);
 
 const char* toString(Shading);
 const char* toString(Interpolation);

@@ -53,7 +53,7 @@ class ShadowMap {
 
   private:
     const DepthView& viewFor(const Vec3& p) const;
-    Light light_;
+    Vec3 position_{0.0};  // of a point or spot light
     ShadowMapOptions options_;
     bool cube_ = false;
     std::vector<DepthView> views_;

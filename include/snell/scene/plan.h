@@ -15,6 +15,13 @@ struct Stage {
     std::string reason;  // why it runs, or why it is left out
 };
 
+// The three renderers over one Scene.
+enum class Renderer {
+    Whitted,     // ideal reflection and refraction (integrators/whitted.h)
+    Raster,      // scanline and z-buffer, local terms only (raster/rasterizer.h)
+    MonteCarlo,  // progressive path tracing (integrators/path_tracer.h)
+};
+
 struct Plan {
     bool bvh = false;               // Embree BVH (only ray-traced modes)
     bool shadowRays = false;        // a point, spot or distant light and some geometry
@@ -24,11 +31,23 @@ struct Plan {
     bool ambient = false;           // some ambient light
     bool emission = false;          // some material emits
     bool monteCarlo = false;        // some material in use is stochastic (rough glass, milk glass)
-    int lightsByType[4] = {0, 0, 0, 0};  // indexed by LightType
+    bool surfaceFrames = false;     // some material reads uv and its derivatives (textures)
+    int lightsByType[kLightTypes] = {};  // indexed by LightType
     std::vector<Stage> stages;           // the above, with reasons, in pipeline order
 };
 
 Plan makePlan(const Scene& scene);
+
+// Whether a material in use reads the surface parameterisation (ShadingPoint::uv, dpdu, ...).
+bool materialsReadSurfaceFrames(const Scene& scene);
+
+// What `renderer` draws differently from the full light transport of this scene (materials
+// it approximates, effects it leaves out), one sentence each; empty when nothing differs.
+// Decided here once: `snell info` lists it for every renderer and `snell render` prints it
+// for the one it runs, so nothing is drawn black or wrong without a word.
+std::vector<std::string> rendererLimitations(const Scene& scene, Renderer renderer);
+
+const char* toString(Renderer);
 
 // The scene summary and plan as `snell info` prints them.
 void printPlan(std::ostream& os, const Scene& scene, const Plan& plan);

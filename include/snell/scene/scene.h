@@ -2,7 +2,8 @@
 // The scene as plain data in world space, after parsing, validation and defaults.
 //
 // One Scene feeds both renderers (ray tracer and rasterizer), so their images are
-// comparable pixel for pixel. Units: metres; angles are stored in radians (scene
+// comparable pixel for pixel. Materials and lights, with their defaults, live in
+// materials/material.h and lights/light.h. Units: metres; angles are stored in radians (scene
 // files use degrees); colours are linear Rec.709 RGB. docs/scene-format.md lists
 // every key of the file format with its default and unit.
 #include <limits>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include "snell/core/math.h"
+#include "snell/lights/light.h"
+#include "snell/materials/material.h"
 
 namespace snell {
 
@@ -22,72 +25,6 @@ struct Camera {
     int width = 640;                     // image width, pixels
     int height = 480;                    // image height, pixels
     int samplesPerPixel = 1;             // stratified jittered samples per pixel (1 = pixel centre)
-};
-
-// How direct light is turned into reflected light (DESIGN.md, "Reflection models").
-enum class ReflectionModel {
-    Lecture,   // I = Ka Ia + sum S I_l att [Kd (L.N) + Ks (R.V)^n], verbatim
-    Physical,  // Lambert Kd/pi + normalised Phong lobe Ks (n+2)/(2 pi) (R.V)^n, times E = I cos/r^2
-};
-
-enum class MaterialType {
-    Opaque,      // the reflection model only (plus optional mirror kr)
-    Dielectric,  // smooth glass: Snell refraction with Fresnel (issue: refraction)
-    // Frosted glass: GGX microfacet dielectric (Walter et al. 2007), rendered by Monte
-    // Carlo (integrators/path_tracer.h); `roughness` r in [0, 1], alpha = r^2.
-    RoughDielectric,
-    // Milk glass: a thin layer that transmits diffusely (cosine lobe on the far side) and
-    // optionally reflects diffusely; no refraction, no medium inside. Monte Carlo only.
-    DiffuseTransmission,
-};
-
-// A material. Lecture parameters: Ka, Kd (RGB), Ks (scalar, independent of colour, as
-// the lecture says), n; Kr is the ideal mirror reflectance.
-struct Material {
-    std::string name;
-    MaterialType type = MaterialType::Opaque;
-    Color ka{0.1};             // ambient reflectance, RGB in [0, 1]
-    Color kd{0.7};             // diffuse reflectance, RGB in [0, 1] (rho of the physical model)
-    double ks = 0.0;           // specular reflectance, scalar in [0, 1]
-    double exponent = 32.0;    // Phong exponent n, >= 0
-    Color kr{0.0};             // ideal mirror reflectance, RGB in [0, 1]
-    Color emission{0.0};       // emitted radiance, W/(sr m^2) per channel
-    double ior = 1.5;          // dielectric: index of refraction inside the object
-    Color transmittance{1.0};  // dielectric: colour multiplying refracted light, [0, 1]
-    bool shadowTransmission = false;  // dielectric: let shadow rays pass, tinted, unrefracted
-    double roughness = 0.3;  // rough dielectric: user-facing roughness in [0, 1]; GGX alpha = r^2
-    Color reflectance{0.0};  // diffuse transmission: diffusely reflected fraction, RGB in [0, 1]
-};
-
-enum class LightType { Ambient, Point, Spot, Distant };
-
-// Distance attenuation att(r) of a point or spot light (DESIGN.md, "Lights").
-enum class Attenuation {
-    InverseSquare,  // 1 / r^2, r in metres: the physical law
-    Lecture,        // 1 / (r + K): the lecture's softened law, K in metres
-    None,           // 1
-};
-
-// Spot cone falloff inside the cutoff.
-enum class SpotFalloff {
-    Lecture,  // cos^p(theta), theta the angle from the spot axis, zero beyond the cutoff
-    Gltf,     // KHR_lights_punctual: smoothstep-like ramp between inner and outer cone
-};
-
-struct Light {
-    std::string name;
-    LightType type = LightType::Point;
-    // Ambient: Ia (radiance-like, unitless in the lecture model). Point and spot: radiant
-    // intensity I, W/sr. Distant: irradiance E, W/m^2 perpendicular to the beam. RGB.
-    Color intensity{1.0};
-    Vec3 position{0.0, 5.0, 0.0};    // point and spot, metres
-    Vec3 direction{0.0, -1.0, 0.0};  // spot axis / way a distant light travels (unit)
-    double cutoff = radians(30.0);   // spot half-angle of the cone, radians, (0, pi/2]
-    double falloffExponent = 1.0;    // spot p in cos^p(theta), lecture rule
-    SpotFalloff falloff = SpotFalloff::Lecture;
-    double innerCone = 0.0;  // spot inner half-angle for the glTF rule, radians
-    Attenuation attenuation = Attenuation::InverseSquare;
-    double lectureK = 1.0;  // K of 1/(r + K), metres
 };
 
 enum class ShapeType { Sphere, Box, Quad, Mesh };
@@ -172,10 +109,7 @@ struct Bounds {
 
 Bounds objectBounds(const Object& object);
 
-const char* toString(LightType);
 const char* toString(ShapeType);
-const char* toString(ReflectionModel);
-const char* toString(Attenuation);
 
 // Tessellation shared by mesh generators and the rasterizer: a UV sphere of
 // `rings` x `segments` quads (2 triangles each, fans at the poles), smooth normals.

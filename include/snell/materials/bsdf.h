@@ -1,0 +1,129 @@
+#pragma once
+// The one material evaluation and BSDF dispatch every renderer calls (docs/design.md,
+// "The shading layer"). evalMaterial() turns a Material at a ShadingPoint into a Bsdf
+// with every parameter resolved (a texture lookup happens there); evalBsdf, pdfBsdf and
+// sampleBsdf then answer for every BSDF type, exhaustively (std::visit).
+//
+// Conventions (docs/design.md): wo and wi are unit, world space, pointing away from the
+// surface; the geometric normal alone decides which side a direction is on
+// (ShadingPoint::front); the shading normal bends directions and orients the lobes.
+// evalBsdf returns f(wo, wi) |cos theta_i|: the factor that multiplies the light's
+// LightSample::incident. For the lecture model that is the bracket of its formula,
+// Kd (L.N) + Ks (R.V)^n, which is not a radiometric BSDF; docs/design.md says so.
+#include <optional>
+#include <variant>
+
+#include "snell/materials/material.h"
+#include "snell/materials/rough_dielectric.h"
+#include "snell/sampling/rng.h"
+#include "snell/shading/shading_point.h"
+
+namespace snell {
+
+// The lecture's local terms under the scene's reflection model, plus an ideal mirror.
+// Its Kd and Ks lobes are evaluated for direct light only (Whitted's model: no diffuse
+// interreflection); its one scattering lobe is the mirror kr.
+struct PhongBsdf {
+    ReflectionModel model = ReflectionModel::Lecture;
+    LocalTerms local;
+    Color kr{0.0};
+};
+
+// A smooth interface into glass of index `ior` from a medium of index `outsideIor`;
+// refracted light is tinted. Only delta lobes.
+struct SmoothDielectricBsdf {
+    double ior = 1.5;
+    double outsideIor = 1.0;
+    Color tint{1.0};
+};
+
+// A GGX microfacet interface (materials/rough_dielectric.h); refracted light is tinted.
+struct RoughDielectricBsdf {
+    RoughDielectric interface { 0.09, 1.5, 1.0 };
+    Color tint{1.0};
+};
+
+// Lambertian transmission and reflection (materials/diffuse_transmission.h), in colour.
+struct DiffuseTransmissionBsdf {
+    Color transmitted{0.8};
+    Color reflected{0.0};
+};
+
+using Bsdf =
+    std::variant<PhongBsdf, SmoothDielectricBsdf, RoughDielectricBsdf, DiffuseTransmissionBsdf>;
+
+// What a renderer can trace decides what a material becomes (the plan reports it).
+enum class BsdfScope {
+    Local,     // no rays (the rasterizer): every material is drawn by its local terms
+    Specular,  // ideal reflection and refraction (Whitted): rough glass becomes smooth glass
+    Full,      // Monte Carlo: every lobe
+};
+
+struct ShadingContext {
+    ReflectionModel model = ReflectionModel::Lecture;
+    double outsideIor = 1.0;  // Scene::outsideIor
+    BsdfScope scope = BsdfScope::Full;
+};
+
+// The BSDF of `material` at `point`. Rough glass becomes smooth glass where the microfacet
+// lobe is a delta (effectivelySmooth roughness) or the interface is index-matched, and
+// under BsdfScope::Specular.
+Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
+                  const ShadingContext& context);
+
+// Radiance emitted by the surface toward the viewer, W/(sr m^2).
+Color emittedRadiance(const Material& material, const ShadingPoint& point);
+
+// Ka, the reflectance of ambient light (the local model only; 0 for the other types).
+Color ambientReflectance(const Bsdf& bsdf);
+
+// Whether evalBsdf can be non-zero (some lobe is not a delta), and whether light arriving
+// from the far side of the surface can reach wo through it.
+bool hasNonDeltaLobes(const Bsdf& bsdf);
+bool transmitsDiffusely(const Bsdf& bsdf);
+
+// f(wo, wi) |cos theta_i| without the delta lobes; 0 where the shading frame and the
+// geometric normal disagree about wi's side.
+Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, const Vec3& wi);
+
+// Solid-angle density with which sampleBsdf produces wi (0 for delta lobes).
+double pdfBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, const Vec3& wi);
+
+// The ideal mirror direction of wo about the shading normal, or about the geometric normal
+// where the shading normal would send it below the surface.
+Vec3 mirrorDirection(const ShadingPoint& point, const Vec3& wo);
+
+// The two directions a smooth interface with relative index eta = n_t / n_i sends wo
+// into, with the Fresnel reflectance (both renderers use this one rule): the shading
+// normal bends them unless it faces away from the viewer, or the result would leave on
+// the wrong side, then the geometric normal does. `transmitted` is empty on total
+// internal reflection.
+struct DielectricSplit {
+    Vec3 reflected{0.0};
+    double reflectance = 1.0;  // Fresnel R; the refracted weight is (1 - R) / eta^2
+    std::optional<Vec3> transmitted;
+};
+DielectricSplit splitDielectric(const ShadingPoint& point, const Vec3& wo, double eta);
+
+enum class ScatterStatus {
+    Scattered,  // wi and weight are set
+    Absorbed,   // the BSDF has no scattering lobe here: the path ends
+    Lost,       // a sample was lost (microfacet energy loss, shading and geometric sides disagree)
+};
+
+struct BsdfScatter {
+    ScatterStatus status = ScatterStatus::Absorbed;
+    Vec3 wi{0.0};
+    Color weight{0.0};   // f |cos| / pdf, tint included
+    double pdf = 0.0;    // solid angle; 0 for a delta lobe
+    bool delta = false;  // an ideal mirror or refraction
+    bool transmission = false;
+    double etaRelative = 1.0;  // n(wi side) / n(wo side), 1 for reflection
+};
+
+// Samples a scattered direction; random numbers come from `stream` in a fixed order
+// (none for the local model, one for smooth glass, three for the rough and diffuse lobes).
+BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
+                       SampleStream& stream);
+
+}  // namespace snell

@@ -1,0 +1,61 @@
+#pragma once
+// The one direct-lighting rule of every renderer (docs/design.md, "The shading layer"):
+// for each light, sampleLi() says where light comes from and how much; the side rule
+// says whether it can reach the viewer through this BSDF; evalBsdf() weighs it; the
+// renderer's visibility (a shadow ray, a shadow map) says how much of it is unblocked.
+//
+// The side rule. A reflecting surface is lit only from the viewer's side: wi must be
+// above the shading normal, and on a flat face (no vertex normals) above the face too. On
+// a smooth mesh the shading normal alone decides, so a light just below a triangle's plane
+// but above the smooth surface still lights it; its shadow ray then starts at Hanika's
+// smooth-surface point (ShadingPoint::pSmooth) so the triangle itself does not shadow it:
+// no shadow-terminator steps. A surface that transmits diffusely (rough and milk glass)
+// is lit from both sides, wherever the shading frame agrees with the geometric side.
+#include <optional>
+#include <vector>
+
+#include "snell/lights/light.h"
+#include "snell/materials/bsdf.h"
+
+namespace snell {
+
+// Which side of the surface a shadow ray toward the light leaves from.
+enum class ShadowSide {
+    Viewer,  // the side wo is on: one origin serves every such light (lifted by the terminator
+             // rule)
+    Far,     // through a transmitting surface
+};
+
+struct LightContribution {
+    LightSample sample;
+    ShadowSide side = ShadowSide::Viewer;
+    Color value{0.0};  // f cos incident / pdf, before visibility
+};
+
+// One light's contribution at `point` toward wo before visibility, or nullopt when the light
+// does not reach the point, the side rule excludes it or the BSDF gives it no weight.
+std::optional<LightContribution> unshadowedLight(const Light& light, const ShadingPoint& point,
+                                                 const Bsdf& bsdf, const Vec3& wo,
+                                                 const Vec2& u = Vec2(0.5));
+
+// `base` plus, light by light in scene order, visibility(index, contribution) *
+// contribution.value, where visibility returns the unblocked fraction (0 blocked, 1 free;
+// glass may tint it) and is asked only about non-zero contributions. One order of
+// summation for every renderer, so their images agree to the last bit.
+template <typename Visibility>
+Color directLight(const std::vector<const Light*>& lights, const ShadingPoint& point,
+                  const Bsdf& bsdf, const Vec3& wo, Visibility&& visibility,
+                  const Color& base = Color(0.0)) {
+    Color L = base;
+    if (!hasNonDeltaLobes(bsdf)) return L;
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const auto c = unshadowedLight(*lights[i], point, bsdf, wo);
+        if (!c) continue;
+        const Color T = visibility(i, *c);
+        if (maxComponent(T) <= 0.0) continue;
+        L += T * c->value;
+    }
+    return L;
+}
+
+}  // namespace snell

@@ -1,0 +1,65 @@
+#pragma once
+// What every renderer knows about the surface point it shades, in one struct: the
+// tracer builds it from an exact hit (accel/refine.h), the rasterizer from its
+// interpolated vertex attributes. Materials, textures and the direct-lighting rule
+// read only this.
+//
+// Conventions (docs/design.md): ng is the geometric normal, unit, pointing out of the
+// object; ns the shading normal (interpolated or exact), unit, on the same side as ng.
+// Only ng decides which side of the surface a direction is on; `front` says whether the
+// viewer (wo) is on the side ng points to. uv follows the shape's parameterisation
+// (surfaceFrame below); dpdu, dpdv are the derivatives of the position with respect to
+// it, dndu, dndv those of the shading normal.
+#include <array>
+
+#include "snell/accel/refine.h"
+
+namespace snell {
+
+// The region of the texture seen by one pixel: its four corners mapped to uv, in
+// order around the pixel (ray differentials in the tracer, the perspective-correct uv at
+// the pixel corners in the rasterizer). `valid` is false where nothing computed it.
+struct UvFootprint {
+    std::array<Vec2, 4> corners{};
+    bool valid = false;
+};
+
+struct ShadingPoint {
+    Vec3 p{0.0};   // world space, metres
+    Vec3 ng{0.0};  // geometric normal, outward
+    Vec3 ns{0.0};  // shading normal, on ng's side
+    // Hanika's point on the smooth surface the vertex normals describe (SurfaceHit), for
+    // shadow-ray origins; equal to p unless `smooth`.
+    Vec3 pSmooth{0.0};
+    // ns varies over the face (vertex normals): the shading normal alone says whether a
+    // light is above the surface (the terminator rule, shading/direct_light.h).
+    bool smooth = false;
+    bool front = true;  // wo on the side ng points to
+    Vec2 uv{0.0};
+    Vec3 dpdu{0.0}, dpdv{0.0};
+    Vec3 dndu{0.0}, dndv{0.0};
+    bool hasSurfaceFrame = false;  // uv and the derivatives were computed
+    UvFootprint footprint;
+    double featureSize = 0.0;  // size of the primitive, metres (ray offsets)
+    int object = -1;
+    int primitive = 0;
+    int material = 0;
+
+    // The geometric and shading normals on the viewer's side.
+    Vec3 sideNormal() const { return front ? ng : -ng; }
+    Vec3 shadingNormal() const { return front ? ns : -ns; }
+};
+
+// The shading point of an exact hit seen from wo. uv and its derivatives are computed only
+// when `withSurfaceFrame` (the plan says whether a material reads them): the sphere's cost
+// an acos and an atan2 per hit.
+ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, const Vec3& wo,
+                              bool withSurfaceFrame);
+
+// uv, dpdu, dpdv, dndu, dndv of `point` on `object` (point.p, primitive and, for meshes,
+// the barycentrics in `hit`). Spheres: u = phi / 2 pi with phi = atan2(-z, x) around +y,
+// v = 1 - theta / pi from the +y pole; boxes: per face, the face's next two axes;
+// quads: along edgeU and edgeV from the corner; meshes: their uvs, else the barycentrics.
+void computeSurfaceFrame(const Object& object, const SurfaceHit& hit, ShadingPoint& point);
+
+}  // namespace snell

@@ -1,0 +1,33 @@
+#include "snell/materials/material.h"
+
+namespace snell {
+
+Material makeMaterial(MaterialKind kind) {
+    Material m;
+    m.kind = std::move(kind);
+    if (m.type() != MaterialType::Opaque) {
+        m.local.ka = Color(0.0);
+        m.local.kd = Color(0.0);
+    }
+    return m;
+}
+
+const char* toString(MaterialType t) {
+    switch (t) {
+        case MaterialType::Opaque:
+            return "opaque";
+        case MaterialType::Glass:
+            return "glass";
+        case MaterialType::RoughGlass:
+            return "rough_glass";
+        case MaterialType::DiffuseTransmission:
+            return "diffuse_transmission";
+    }
+    return "?";
+}
+
+const char* toString(ReflectionModel m) {
+    return m == ReflectionModel::Lecture ? "lecture" : "physical";
+}
+
+}  // namespace snell

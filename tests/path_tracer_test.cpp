@@ -163,3 +163,52 @@ TEST(PathTracer, SmoothGlassAgreesWithWhitted) {
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// The glass ball of frosted_sphere_smooth.json as a coarse tessellated mesh: with its vertex
+// normals (smooth) or without (facets).
+Scene coarseGlassBall(bool smoothNormals) {
+    Scene scene = sceneFile("frosted_sphere_smooth.json", 40, 40);
+    Object& ball = scene.objects.back();
+    ball.shape = ShapeType::Mesh;
+    ball.mesh = tessellateSphere(ball.sphere, 8, 16);
+    if (!smoothNormals) ball.mesh.normals.clear();
+    return scene;
+}
+
+TEST(PathTracer, SmoothNormalGlassMeshAgreesWithWhitted) {
+    // Both renderers bend rays at smooth glass about the interpolated shading normal
+    // (splitDielectric), so on a coarse mesh with vertex normals they estimate the same
+    // image. The facetted ball (no vertex normals) is the control: a renderer that used the
+    // geometric normal would draw it, and it is far from the smooth one.
+    Scene smooth = coarseGlassBall(true);
+    smooth.camera.samplesPerPixel = 64;
+    const Image whitted = test::renderWhittedScene(smooth, 2);
+    const ProgressiveResult mc = renderMc(smooth, 512);
+    const ImageErrors e = compareToReference(mc.film.image(), whitted);
+    EXPECT_LT(e.rmse, 3.0 * mc.film.estimateError().rmse) << e;
+
+    Scene facets = coarseGlassBall(false);
+    facets.camera.samplesPerPixel = 64;
+    const ImageErrors control = compareToReference(test::renderWhittedScene(facets, 2), whitted);
+    EXPECT_GT(control.rmse, 10.0 * mc.film.estimateError().rmse) << control;
+}
+
+TEST(PathTracer, WhittedDrawsRoughGlassAsSmoothGlass) {
+    // The Whitted tracer cannot spread a microfacet lobe; it draws rough glass as smooth
+    // glass of the same index and tint (the plan says so), never black.
+    Scene rough = sceneFile("frosted_sphere.json", 32, 32);
+    Scene smooth = sceneFile("frosted_sphere_smooth.json", 32, 32);
+    const Image a = test::renderWhittedScene(rough, 2), b = test::renderWhittedScene(smooth, 2);
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)));
+    bool noted = false;
+    for (const std::string& note : rendererLimitations(rough, Renderer::Whitted))
+        noted |= note.find("draws it as smooth glass") != std::string::npos;
+    EXPECT_TRUE(noted);
+}
+
+}  // namespace
+}  // namespace snell

@@ -158,7 +158,7 @@ template <typename Probe>
 Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Color& throughput,
                                const MediumStack& media, TraceContext& context,
                                Probe& probe) const {
-    const auto timer = probe.time(kind);
+    [[maybe_unused]] const auto timer = probe.time(kind);
     context.counts.add(kind);
     probe.record(ray.origin, ray.dir, kInfinity, false, kind);
     const auto rayHit = accel_.intersect(ray.origin, ray.dir, kInfinity);
@@ -200,7 +200,7 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
 template <typename Probe>
 Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, double distance,
                                       TraceContext& context, Probe& probe) const {
-    const auto timer = probe.time(RayKind::Shadow);
+    [[maybe_unused]] const auto timer = probe.time(RayKind::Shadow);
     context.counts.add(RayKind::Shadow);
     probe.record(origin, dir, distance, true, RayKind::Shadow);
     if (!anyShadowTransmission_) {

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "snell/core/error.h"
+#include "snell/validate/refraction_report.h"
 
 namespace snell {
 namespace {

@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "snell/core/error.h"
 #include "snell/validate/embree_plate_tracer.h"
+#include "snell/validate/refraction_report.h"
 #include "snell/validate/refraction_validation.h"
 
 namespace snell::cli {

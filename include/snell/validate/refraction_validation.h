@@ -6,11 +6,10 @@
 // degrees); n = ior / outsideIor. u is the unit roundoff of a tracer's arithmetic (2^-53 double,
 // 2^-24 float32). Every tolerance is safety * (a first-order error bound in units of u), floored
 // at relativeFloor * |value|; docs/validation.md derives each bound.
-#include <iosfwd>
+//
+// This header runs the sweep and judges it; validate/refraction_report.h writes the report.
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "snell/validate/plate.h"
 
@@ -191,25 +190,5 @@ struct RefractionReport {
 RefractionReport runRefractionValidation(const RefractionValidationOptions& options);
 
 std::string describe(const RefractionRecord& record);  // one line, full precision, for tests
-
-// Writers. The table's last line is "refraction validation: N passed, M failed".
-void writeTable(std::ostream& os, const RefractionReport& report);
-void writeCsv(std::ostream& os, const RefractionReport& report);
-nlohmann::json toJson(const RefractionReport& report);
-void writeJson(std::ostream& os, const RefractionReport& report);
-// The "Results" section of docs/validation.md: summary, regimes, worst case per (n, a1).
-void writeMarkdown(std::ostream& os, const RefractionReport& report);
-
-enum class ReportFormat { Table, Csv, Json, Markdown };
-// Writes to a temporary file beside `path`, then renames it over `path`, so a failure never
-// leaves a truncated report. Throws UserError when the file cannot be written.
-void writeReportFile(const std::string& path, ReportFormat format, const RefractionReport& report);
-
-// Replaces the text between kResultsBegin and kResultsEnd in `document` (markers kept) with
-// `results`. Throws UserError when the markers are missing.
-inline constexpr const char* kResultsBegin =
-    "<!-- BEGIN GENERATED: snell validate refraction --markdown -->";
-inline constexpr const char* kResultsEnd = "<!-- END GENERATED -->";
-std::string replaceResultsSection(const std::string& document, const std::string& results);
 
 }  // namespace snell

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "json_locations.h"
+#include "json_reader.h"
 #include "snell/core/error.h"
 
 namespace snell {
@@ -18,164 +19,10 @@ namespace {
 
 using nlohmann::json;
 
-std::string describe(const json& value) {
-    std::string dumped = value.dump();
-    if (dumped.size() > 40) dumped = dumped.substr(0, 37) + "...";
-    return dumped;
-}
-
-std::string joinKeys(const std::set<std::string>& keys) {
-    std::string out;
-    for (const auto& k : keys) out += (out.empty() ? "" : ", ") + k;
-    return out;
-}
-
-// Everything one parse shares: the file name and the position of every value.
-struct ParseContext {
-    std::string source;
-    JsonLocations locations;
-
-    // Fails at the value at `path`, or at its key when `atKey`.
-    [[noreturn]] void fail(const std::string& path, const std::string& message,
-                           bool atKey = false) const {
-        SourceLocation where{source, path, 0, 0};
-        if (auto it = locations.find(atKey ? keyLocationPath(path) : path); it != locations.end()) {
-            where.line = it->second.line;
-            where.column = it->second.column;
-        }
-        throw UserError(where, message);
-    }
-};
-
-// A JSON object being read: typed getters with defaults and range checks, and a
-// final check that every key present was one the reader asked for.
-class ObjectReader {
-  public:
-    ObjectReader(const ParseContext& context, const json& value, std::string path)
-        : context_(context), value_(value), path_(std::move(path)) {
-        if (!value_.is_object()) fail("expected an object, got " + describe(value_));
-    }
-    ~ObjectReader() = default;
-
-    bool has(const std::string& key) {
-        known_.insert(key);
-        return value_.contains(key);
-    }
-    const json& raw(const std::string& key) {
-        known_.insert(key);
-        return value_.at(key);
-    }
-    std::string pathOf(const std::string& key) const {
-        return path_.empty() ? key : path_ + "." + key;
-    }
-    [[noreturn]] void failAt(const std::string& key, const std::string& message) const {
-        context_.fail(pathOf(key), message);
-    }
-    [[noreturn]] void fail(const std::string& message) const { context_.fail(path_, message); }
-    const ParseContext& context() const { return context_; }
-
-    double number(const std::string& key, double fallback, double lo, double hi,
-                  const std::string& what, bool loOpen = false) {
-        if (!has(key)) return fallback;
-        return checkedNumber(raw(key), pathOf(key), lo, hi, what, loOpen);
-    }
-    int integer(const std::string& key, int fallback, int lo, int hi, const std::string& what) {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        if (!v.is_number_integer() &&
-            !(v.is_number() && v.get<double>() == std::floor(v.get<double>())))
-            failAt(key, "expected " + what + ", got " + describe(v));
-        const double d = v.get<double>();
-        if (d < lo || d > hi)
-            failAt(key, "expected " + what + " in [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "], got " + describe(v));
-        return static_cast<int>(d);
-    }
-    bool boolean(const std::string& key, bool fallback) {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        if (!v.is_boolean()) failAt(key, "expected true or false, got " + describe(v));
-        return v.get<bool>();
-    }
-    std::string string(const std::string& key, const std::string& fallback) {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        if (!v.is_string()) failAt(key, "expected a string, got " + describe(v));
-        return v.get<std::string>();
-    }
-    template <typename Enum>
-    Enum choice(const std::string& key, Enum fallback, const std::map<std::string, Enum>& options) {
-        if (!has(key)) return fallback;
-        const std::string name = string(key, "");
-        if (auto it = options.find(name); it != options.end()) return it->second;
-        std::set<std::string> names;
-        for (const auto& [n, _] : options) names.insert(n);
-        failAt(key, "unknown value \"" + name + "\" (known: " + joinKeys(names) + ")");
-    }
-    Vec3 vec3(const std::string& key, const Vec3& fallback, const std::string& what) {
-        if (!has(key)) return fallback;
-        return checkedVec3(raw(key), pathOf(key), what);
-    }
-    // A colour: [r, g, b] or one number for grey; each channel in [lo, hi].
-    Color color(const std::string& key, const Color& fallback, double hi = 1e30) {
-        if (!has(key)) return fallback;
-        const json& v = raw(key);
-        const std::string what = hi >= 1e30 ? "a non-negative number or [r, g, b]"
-                                            : "a number in [0, " + trim(hi) + "] or [r, g, b]";
-        if (v.is_number()) {
-            const double g = checkedNumber(v, pathOf(key), 0.0, hi, what, false);
-            return Color(g);
-        }
-        const Vec3 c = checkedVec3(v, pathOf(key), what);
-        for (int i = 0; i < 3; ++i)
-            if (!(c[i] >= 0.0 && c[i] <= hi))
-                failAt(key, "expected " + what + ", got " + describe(v));
-        return c;
-    }
-    // Rejects any key no getter asked for, naming the ones that are known.
-    void finish() const {
-        for (const auto& [key, _] : value_.items()) {
-            if (!known_.count(key))
-                context_.fail(pathOf(key),
-                              "unknown key \"" + key + "\" (known: " + joinKeys(known_) + ")",
-                              true);
-        }
-    }
-
-    double checkedNumber(const json& v, const std::string& path, double lo, double hi,
-                         const std::string& what, bool loOpen) const {
-        if (!v.is_number()) context_.fail(path, "expected " + what + ", got " + describe(v));
-        const double d = v.get<double>();
-        const bool below = loOpen ? !(d > lo) : !(d >= lo);
-        if (below || !(d <= hi) || !std::isfinite(d))
-            context_.fail(path, "expected " + what + " in " + (loOpen ? "(" : "[") + trim(lo) +
-                                    ", " + trim(hi) + "], got " + describe(v));
-        return d;
-    }
-    Vec3 checkedVec3(const json& v, const std::string& path, const std::string& what) const {
-        if (!v.is_array() || v.size() != 3)
-            context_.fail(path, "expected " + what + " as [x, y, z], got " + describe(v));
-        Vec3 out;
-        for (int i = 0; i < 3; ++i) {
-            const std::string elementPath = path + "[" + std::to_string(i) + "]";
-            if (!v[i].is_number() || !std::isfinite(v[i].get<double>()))
-                context_.fail(elementPath, "expected a finite number, got " + describe(v[i]));
-            out[i] = v[i].get<double>();
-        }
-        return out;
-    }
-    static std::string trim(double d) {
-        std::ostringstream os;
-        os << d;
-        return os.str();
-    }
-
-  private:
-    const ParseContext& context_;
-    const json& value_;
-    std::string path_;
-    std::set<std::string> known_;
-};
+using json_detail::describe;
+using json_detail::joinKeys;
+using json_detail::ObjectReader;
+using json_detail::ParseContext;
 
 constexpr double kHuge = 1e30;
 

@@ -9,16 +9,18 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(embree 3.13 REQUIRED)
-find_package(glm REQUIRED)
-find_package(OpenImageIO REQUIRED)
-find_package(TinyGLTF REQUIRED)
-find_package(TBB REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(Threads REQUIRED)
+find_package(embree 3.13 REQUIRED)       # accel/
+find_package(glm REQUIRED)               # core/math.h, everywhere
+find_package(OpenImageIO REQUIRED)       # image/
+find_package(TinyGLTF REQUIRED)          # scene/gltf_loader.cpp
+find_package(TBB REQUIRED)               # parallel loops: integrators/, raster/, snell bench
+find_package(CLI11 REQUIRED)             # src/cli
+find_package(nlohmann_json 3 REQUIRED)   # scene files, the JSON validation report, tests
+find_package(Threads REQUIRED)           # std::mutex in validate/ and src/cli
+find_package(GTest REQUIRED)             # snell_tests
+# Only bench/*.cpp would use Google Benchmark, and there are none yet (tools/setup.sh still
+# installs libbenchmark-dev for them).
+find_package(benchmark QUIET)
 
 set(SNELL_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wconversion-null)
 
@@ -30,11 +32,11 @@ add_library(snell_lib STATIC ${SNELL_LIB_SOURCES})
 target_include_directories(snell_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                                      PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(snell_lib PRIVATE ${SNELL_WARNINGS})
-target_compile_definitions(snell_lib PUBLIC GLM_ENABLE_EXPERIMENTAL
-                                            SNELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(snell_lib PUBLIC GLM_ENABLE_EXPERIMENTAL)
+# No public header includes nlohmann/json.hpp: JSON is an implementation detail of the library.
 target_link_libraries(snell_lib
-    PUBLIC glm::glm nlohmann_json::nlohmann_json TBB::tbb Threads::Threads
-    PRIVATE embree OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF)
+    PUBLIC glm::glm TBB::tbb Threads::Threads
+    PRIVATE embree OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 set_target_properties(snell_lib PROPERTIES OUTPUT_NAME snell)
 
 file(GLOB SNELL_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/cli/*.cpp)
@@ -49,17 +51,93 @@ add_executable(snell_tests ${SNELL_TEST_SOURCES})
 target_include_directories(snell_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(snell_tests PRIVATE ${SNELL_WARNINGS})
 target_compile_definitions(snell_tests PRIVATE
+    SNELL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SNELL_BINARY="$<TARGET_FILE:snell>"
     SNELL_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-target_link_libraries(snell_tests PRIVATE snell_lib GTest::gtest GTest::gtest_main)
+target_link_libraries(snell_tests
+    PRIVATE snell_lib nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
 add_dependencies(snell_tests snell)
 
-# One ctest entry per GoogleTest case.
-include(GoogleTest)
-gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# One ctest entry per GoogleTest case, each with exactly one of these labels (README,
+# "Building by hand"):
+#   unit      fast checks of one module against closed forms or exact expectations (the default:
+#             every test not listed below)
+#   stat      statistical verdicts on random samples: chi-square goodness of fit, Monte Carlo
+#             estimates against their standard error or noise level, convergence rates
+#   validate  the refraction validation sweep and the thick-plate closed forms and tracers it is
+#             checked with (tests/refraction_validation_test.cpp, tests/plate_test.cpp)
+#   cli       runs the snell binary
+# and `slow` as well when it takes more than 5 s under `ctest --preset release`.
+# Patterns are --gtest_filter patterns on GoogleTest names. Each gtest_discover_tests call
+# discovers one label's tests, so the patterns of stat, validate and cli must not overlap.
+set(SNELL_STAT_TESTS
+    ChiSquareHarness.*
+    CosineHemisphere.*
+    DiffuseTransmission.ChiSquareMatchesPdf
+    DiffuseTransmission.SamplesMatchEvalAndFurnaceIsExact
+    RoughDielectric/RoughDielectricSampler.*
+    RoughDielectric.FurnaceNeverCreatesEnergy
+    RoughDielectric.SmallAlphaMatchesSmoothDielectric
+    Film.ErrorEstimateOfKnownNoise
+    Progressive.ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth
+    PathTracer.RoughnessToZeroConvergesToSmoothGlass
+    PathTracer.SmoothGlassAgreesWithWhitted)
+set(SNELL_VALIDATE_TESTS RefractionValidation.* Plate*)
+set(SNELL_CLI_TESTS
+    CliTest.* MergeCli.* ProgressiveCli.* GltfLoader.CliRendersAGltfFileAndPrintsWarnings)
+# ctest names of the tests that also get `slow`.
+set(SNELL_SLOW_TESTS
+    MergeCli.OverlappingMissingAndForeignRangesAreRejected
+    Progressive.ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth)
 
+include(GoogleTest)
+list(JOIN SNELL_STAT_TESTS ":" stat_filter)
+list(JOIN SNELL_VALIDATE_TESTS ":" validate_filter)
+list(JOIN SNELL_CLI_TESTS ":" cli_filter)
+# Unit: everything else. NO_PRETTY_VALUES: for a parameterised suite with named instances
+# (Lights/RasterShadow .../spot) CMake 3.25 would otherwise keep GoogleTest's
+# "# GetParam() = <bytes>" comment, with pointer values, in the ctest name.
+gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+    TEST_FILTER "*-${stat_filter}:${validate_filter}:${cli_filter}"
+    TEST_LIST snell_tests_unit PROPERTIES LABELS unit)
+foreach(label IN ITEMS stat validate cli)
+    gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${${label}_filter}"
+        TEST_LIST snell_tests_${label} PROPERTIES LABELS ${label})
+endforeach()
+# gtest_discover_tests cannot pass a list-valued LABELS through PROPERTIES in CMake 3.25, so
+# `slow` is added by a script that ctest runs after the discovered tests are defined; it also
+# warns when a slow name is unknown or a test was discovered by two calls.
+file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/snell_tests_slow_labels.cmake" CONTENT [=[
+set(slow "@SNELL_SLOW_TESTS@")
+foreach(label IN ITEMS unit stat validate cli)
+    foreach(name IN LISTS snell_tests_${label})
+        list(FIND slow "${name}" index)
+        if(NOT index EQUAL -1)
+            set_tests_properties("${name}" PROPERTIES LABELS "${label};slow")
+            list(REMOVE_ITEM slow "${name}")
+        endif()
+    endforeach()
+endforeach()
+if(slow)
+    message(WARNING "SNELL_SLOW_TESTS names tests that do not exist: ${slow}")
+endif()
+set(all ${snell_tests_unit} ${snell_tests_stat} ${snell_tests_validate} ${snell_tests_cli})
+list(LENGTH all discovered)
+list(REMOVE_DUPLICATES all)
+list(LENGTH all distinct)
+if(NOT discovered EQUAL distinct)
+    message(WARNING "the stat, validate and cli patterns overlap: some tests are defined twice")
+endif()
+]=] @ONLY)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES
+    "${PROJECT_BINARY_DIR}/snell_tests_slow_labels.cmake")
+
+# Benchmarks: only when there are sources in bench/ and Google Benchmark is installed.
 file(GLOB SNELL_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
-if(SNELL_BENCH_SOURCES)
+if(SNELL_BENCH_SOURCES AND NOT benchmark_FOUND)
+    message(STATUS "bench/ has sources but Google Benchmark is missing: snell_bench is not built "
+                   "(install libbenchmark-dev)")
+elseif(SNELL_BENCH_SOURCES)
     add_executable(snell_bench ${SNELL_BENCH_SOURCES})
     target_compile_options(snell_bench PRIVATE ${SNELL_WARNINGS})
     target_link_libraries(snell_bench PRIVATE snell_lib benchmark::benchmark benchmark::benchmark_main)

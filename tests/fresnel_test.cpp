@@ -58,8 +58,9 @@ TEST(Fresnel, RefractObeysSnellsLaw) {
 // more bits): leaving dense glass (eta = 1/10, 1/2.42, 1/1.5) and entering it, R is
 // within 16 ulps (u = 2^-53) relative. The reference starts from the same double
 // g^2 = c^2 + (eta^2 - 1): near the critical angle that sum's rounding is amplified by
-// |eta^2 - 1| / g^2 in any form (R's infinite slope there, NUMERICS.md), so it is an
-// input here. Before the direct r_p form for eta < 1 this was 6429 ulps at eta = 1/10.
+// |eta^2 - 1| / g^2 in any form (R's infinite slope there, docs/numerics.md, "Near the
+// critical angle"), so it is an input here. Before the direct r_p form for eta < 1 this was
+// 6429 ulps at eta = 1/10.
 TEST(Fresnel, AccurateLeavingDenseMediaAgainstLongDouble) {
     for (double eta : {0.1, 1.0 / 2.42, 1.0 / 1.5, 1.5, 10.0}) {
         const double cosCritical = eta < 1.0 ? std::sqrt(1.0 - eta * eta) : 0.0;

@@ -68,11 +68,12 @@ TEST(PathTracer, DiffuseTransmissionWhiteFurnaceIsExactlyOne) {
 }
 
 TEST(PathTracer, RoughGlassWhiteFurnaceLosesOnlyMicrofacetEnergy) {
-    // Single-scattering GGX loses energy (NUMERICS.md, docs/bsdfs.md): the image is <= 1
-    // everywhere and darker with roughness. The bounds follow the single-interface
-    // albedos of tests/rough_dielectric_test.cpp (at alpha 0.36 about 0.95 from outside and
-    // 0.8 from inside, and a path crosses at least twice); the sphere covers ~74% of the
-    // image, the rest is background at exactly 1. Measured: 0.996, 0.958, 0.757 (64 spp).
+    // Single-scattering GGX loses energy (docs/numerics.md, "Energy loss at high
+    // roughness"; docs/bsdfs.md): the image is <= 1 everywhere and darker with roughness.
+    // The bounds follow the single-interface albedos of tests/rough_dielectric_test.cpp (at
+    // alpha 0.36 about 0.95 from outside and 0.8 from inside, and a path crosses at least
+    // twice); the sphere covers ~74% of the image, the rest is background at exactly 1.
+    // Measured: 0.996, 0.958, 0.757 (64 spp).
     double previous = 1.0;
     const double lowest[] = {0.99, 0.95, 0.70};
     int index = 0;

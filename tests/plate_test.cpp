@@ -43,8 +43,9 @@ QVec cross(const QVec& a, const QVec& b) {
 }
 
 // The offset in the naive form d = t sin(a1) (1 - cos(a1) / (n cos(a2))), n cos(a2) =
-// sqrt(n^2 - 1 + cos^2 a1): the same function of (c, s1, n, t) as the stable form (NUMERICS.md:
-// t sin(a1 - a2)/cos(a2) = t s1 (s - c)/s), evaluated with its cancellation in quad precision.
+// sqrt(n^2 - 1 + cos^2 a1): the same function of (c, s1, n, t) as the stable form
+// (docs/numerics.md, "Lateral offset": t sin(a1 - a2)/cos(a2) = t s1 (s - c)/s), evaluated with
+// its cancellation in quad precision.
 Quad offsetReference(Quad c, Quad s1, Quad n, Quad t) {
     const Quad s = qsqrt(n * n - 1 + c * c);
     return t * s1 * (1 - c / s);

@@ -57,7 +57,8 @@ double logLogSlope(const std::vector<double>& x, const std::vector<double>& y) {
 //    frosted glass make the variance estimate itself heavy-tailed);
 //  - the estimated RMSE agrees with the true RMSE against the reference within a
 //    factor of 1.5 either way at every pass from 16 spp on. The reference's own noise
-//    inflates the true RMSE by sqrt(1 + 1024/16384) = 1.03 at the end (NUMERICS.md).
+//    inflates the true RMSE by sqrt(1 + 1024/16384) = 1.03 at the end (docs/numerics.md,
+//    "Noise of the reference").
 TEST(Progressive, ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth) {
     const Scene scene = testScene(24, 18);
     ProgressiveOptions referenceOptions;

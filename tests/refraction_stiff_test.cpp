@@ -224,7 +224,7 @@ TEST(RefractionStiff, IndexMatchedSphereIsInvisible) {
 
 // From inside a glass block at the critical angle +-1e-9 rad: beyond it nothing leaves
 // (total internal reflection), just inside it a ray leaves with the Fresnel weight
-// 1 - R ~ sqrt(theta_c - theta) (NUMERICS.md, Fresnel).
+// 1 - R ~ sqrt(theta_c - theta) (docs/numerics.md, "Near the critical angle").
 TEST(RefractionStiff, TotalInternalReflectionAtCriticalAnglePlusMinus1e9) {
     const double n = 1.5;
     json scene = skyScene(

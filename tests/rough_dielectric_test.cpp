@@ -285,8 +285,8 @@ FurnaceEstimate furnace(const RoughDielectric& bsdf, const Vec3& wo, int n, std:
 // Energy conservation: the scattered fraction never exceeds 1 (+ 3 standard errors);
 // 200000 samples with weights in [0, 1] give a standard error below 1.2e-3. Radiance
 // mode from outside also stays <= 1 (the 1/eta^2 factor is then 1/2.25 < 1).
-// The measured albedos (single-scattering loss grows with alpha, NUMERICS.md) are
-// printed for docs/bsdfs.md.
+// The measured albedos (single-scattering loss grows with alpha, docs/numerics.md, "Energy
+// loss at high roughness") are printed for docs/bsdfs.md.
 TEST(RoughDielectric, FurnaceNeverCreatesEnergy) {
     constexpr int n = 200000;
     for (bool inside : {false, true}) {
@@ -337,7 +337,8 @@ TEST(RoughDielectric, SmallAlphaMatchesSmoothDielectric) {
     }
 }
 
-// Convergence as alpha -> 0 (NUMERICS.md). (1) The reflected lobe collapses onto the
+// Convergence as alpha -> 0 (docs/numerics.md, "Smooth limit").
+// (1) The reflected lobe collapses onto the
 // mirror direction: for GGX the mean slope is (pi / 2) alpha, so the mean angle
 // between wi and the mirror direction is close to pi alpha at normal incidence and
 // stays proportional to alpha elsewhere; we check angle / alpha stays in [1, 6]
@@ -422,9 +423,10 @@ TEST(RoughDielectric, ReciprocityOfRadianceAndImportanceForms) {
                 ++reflections;
             } else {
                 ++transmissions;
-                // Near the critical angle T has an infinite slope (NUMERICS.md): a rounding
-                // of cos(theta) by 1e-16 moves T by ~1e-16 / (eta^2 cos^2(theta_t))
-                // relative, so the tolerance widens as that goes to 0.
+                // Near the critical angle T has an infinite slope (docs/numerics.md, "Near the
+                // critical angle"): a rounding of cos(theta) by 1e-16 moves T by
+                // ~1e-16 / (eta^2 cos^2(theta_t)) relative, so the tolerance widens as that
+                // goes to 0.
                 const Vec3 m = glm::normalize(nWo * wo + nWi * wi);
                 const double c = glm::dot(wo, m), eta = nWi / nWo;
                 relTol += 1e-14 / std::max(c * c + (eta - 1.0) * (eta + 1.0), 1e-30);

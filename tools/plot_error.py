@@ -9,8 +9,8 @@ est_rel_rmse, median_pixel_rel_error and, with --reference, true_rmse, rel_mse, 
 and draws the estimated RMSE and, when present, the true RMSE against elapsed seconds,
 with a line of slope -1/2 (error ~ 1/sqrt(t), the rate of an unbiased estimator)
 through the last point for comparison. A curve flatter than it means bias; jumps mean
-fireflies (NUMERICS.md, "Monte Carlo error"). Several CSVs (e.g. uniform and
---adaptive) go on one plot, labelled by file name.
+fireflies (docs/numerics.md, "Convergence and its failures"). Several CSVs (e.g. uniform
+and --adaptive) go on one plot, labelled by file name.
 
 Needs Debian's python3-matplotlib (tools/setup.sh installs it), hence /usr/bin/python3 in the
 first line rather than whichever python3 comes first on PATH.

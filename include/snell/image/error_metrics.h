@@ -7,7 +7,7 @@
 //       Minimization": the epsilon keeps black reference pixels from dominating)
 //   MAE = mean |x - r|
 // A reference rendered with k times the samples inflates the measured RMSE by about
-// sqrt(1 + 1/k) through its own noise (NUMERICS.md).
+// sqrt(1 + 1/k) through its own noise (docs/numerics.md, "Noise of the reference").
 #include <ostream>
 
 #include "snell/image/image.h"

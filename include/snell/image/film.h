@@ -1,7 +1,7 @@
 #pragma once
 // The progressive film: per pixel and channel a running mean and the sum of squared
-// deviations (Welford 1962), in double, and the sample count (NUMERICS.md, "Monte Carlo
-// error"):
+// deviations (Welford 1962), in double, and the sample count (docs/numerics.md, "Welford
+// accumulation"):
 //     n += 1; delta = x - mean; mean += delta / n; M2 += delta (x - mean)
 // The standard error of a pixel's mean is sqrt(M2 / ((n - 1) n)).
 //
@@ -55,7 +55,8 @@ struct FilmError {
     double relativeRmse = 0.0;
     double imageMean = 0.0;  // mean over pixels and channels of the pixel means
     // Median over pixels of the per-pixel relative standard error (a robust companion:
-    // heavy tails make the mean of variances unreliable, NUMERICS.md).
+    // heavy tails make the mean of variances unreliable, docs/numerics.md,
+    // "Convergence and its failures").
     double medianPixelRelativeError = 0.0;
 };
 

@@ -5,7 +5,7 @@
 // normal on the same side as `wi` (cos(theta_i) = dot(wi, n) >= 0); eta is the
 // relative index n_transmitted / n_incident. All forms are built on
 // q = (eta - 1)(eta + 1) = eta^2 - 1 so that eta = 1 is exact (no bending, R = 0)
-// and eta near 1 keeps its digits (NUMERICS.md, "Fresnel").
+// and eta near 1 keeps its digits (docs/numerics.md, "Reflectance built on q").
 #include <optional>
 
 #include "snell/core/math.h"

@@ -36,7 +36,7 @@ namespace snell {
 
 // Below this alpha a surface is treated as smooth (a delta BSDF) by callers: the
 // GGX lobe is narrower than ~0.1 degree, and the rough evaluation only costs
-// variance there (NUMERICS.md, "Rough dielectric").
+// variance there (docs/numerics.md, "Smooth limit").
 inline constexpr double kSmoothAlpha = 1e-3;
 // The microfacet functions clamp alpha to at least this, so that alpha^4 and
 // 1/alpha^2 stay far from underflow and overflow (D(m) <= 1/(pi kMinAlpha^2) ~ 3e15).

@@ -35,7 +35,8 @@ std::vector<std::string> validatePlate(const Plate& plate);
 // Cosine and sine of the angle between a direction and a normal line, accurate to a few ulps at
 // every angle (including a1 -> 0 and grazing), computed from the double vectors with compensated
 // arithmetic (FMA cross and dot products): the inputs of the closed form must come from the
-// direction vector, not from a rounded angle (NUMERICS.md, "Thick plate").
+// direction vector, not from a rounded angle (docs/numerics.md, "Incidence from the
+// direction vector").
 struct Incidence {
     double cosA1 = 1.0;  // |dot(dir, n)| / (|dir| |n|), in [0, 1]
     double sinA1 = 0.0;  // |cross(dir, n)| / (|dir| |n|), in [0, 1]
@@ -44,7 +45,8 @@ Incidence incidenceOf(const Vec3& dir, const Vec3& normal);
 
 // Lateral offset of a ray through a plate of thickness t and relative index n, in the stable form
 //   d = t s1 q / (s (s + c)),   q = (n - 1)(n + 1),   s = sqrt(q + c^2) = n cos(a2),
-// algebraically equal to t sin(a1 - a2) / cos(a2) with sin(a1) = n sin(a2) (NUMERICS.md).
+// algebraically equal to t sin(a1 - a2) / cos(a2) with sin(a1) = n sin(a2) (docs/numerics.md,
+// "Lateral offset").
 // For n >= 1 every term is non-negative, so nothing cancels: for exact inputs the relative error
 // is at most 14u (u = 2^-53; docs/validation.md derives it), uniformly in a1 in [0, pi/2] and in
 // n >= 1 (including n -> 1 and grazing). For n < 1 the offset is negative (the ray bends away

@@ -44,8 +44,9 @@ struct TolerancePolicy {
 
     // Double-precision tracers (the analytic one; Embree refined against the exact planes).
     static TolerancePolicy doublePrecision();
-    // Float32 tracers (unrefined Embree hits): bounds with u = 2^-24 and a float32 n, reported
-    // but not enforced, because far or grazing cases are beyond float32 by design (NUMERICS.md).
+    // Float32 tracers (unrefined Embree hits): bounds with u = 2^-24 and a float32 n, reported but
+    // not enforced, because far or grazing cases are beyond float32 by design (docs/numerics.md,
+    // "Exit direction near grazing").
     static TolerancePolicy float32ReportOnly();
 };
 

@@ -1,4 +1,4 @@
-// Refraction in rendered images (issue 3): self-intersection speckles on thin, thick, far
+// Refraction in rendered images: self-intersection speckles on thin, thick, far
 // and tiny glass, and the image-space shift of a grid seen through a tilted plate
 // (scenes/plate_grid.json) against the closed-form lateral offset. Measured numbers are
 // printed with a [measure] prefix; docs/refraction.md records them.

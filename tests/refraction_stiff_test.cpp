@@ -1,4 +1,4 @@
-// Refraction in the Whitted tracer on stiff and extreme cases (issue 3): grazing and normal
+// Refraction in the Whitted tracer on stiff and extreme cases: grazing and normal
 // incidence, IOR 1, 1 + 1e-6 and 10, total internal reflection at the critical angle +-1e-9
 // rad, thin and thick plates far from the origin, nested media, coincident faces, closed
 // meshes, tessellated vs analytic spheres, the shadow terminator. Every case checks for

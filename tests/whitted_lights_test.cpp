@@ -49,7 +49,7 @@ double relativeError(double a, double b) {
 }
 
 // Lambert's cosine law through the lecture's diffuse term: the centre pixel equals
-// Ka Ia + I Kd cos(theta) att exactly (float32 film: 1e-4 relative, as the issue asks).
+// Ka Ia + I Kd cos(theta) att exactly, up to the float32 film (checked to 1e-4 relative).
 TEST(WhittedLights, LambertCosineLawLectureFormula) {
     const Color ka(0.1, 0.2, 0.3), kd(0.6, 0.5, 0.4);
     const double ia = 0.2, intensity = 2.0, distance = 3.0, k = 0.5;

@@ -1,4 +1,4 @@
-// Refraction in the Whitted tracer on stiff and extreme cases (issue 3): grazing and normal
+// Refraction in the Whitted tracer on stiff and extreme cases: grazing and normal
 // incidence, IOR 1, 1 + 1e-6 and 10, total internal reflection at the critical angle +-1e-9
 // rad, thin and thick plates far from the origin, nested media, coincident faces, closed
 // meshes, tessellated vs analytic spheres, the shadow terminator. Every case checks for
@@ -224,7 +224,7 @@ TEST(RefractionStiff, IndexMatchedSphereIsInvisible) {
 
 // From inside a glass block at the critical angle +-1e-9 rad: beyond it nothing leaves
 // (total internal reflection), just inside it a ray leaves with the Fresnel weight
-// 1 - R ~ sqrt(theta_c - theta) (NUMERICS.md, Fresnel).
+// 1 - R ~ sqrt(theta_c - theta) (docs/numerics.md, "Near the critical angle").
 TEST(RefractionStiff, TotalInternalReflectionAtCriticalAnglePlusMinus1e9) {
     const double n = 1.5;
     json scene = skyScene(

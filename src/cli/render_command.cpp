@@ -31,7 +31,8 @@ struct RenderArgs {
     std::string mode = "whitted";
     bool modeGiven = false;
     RasterOptions raster;
-    // Monte Carlo (issue 5; integrators/progressive.h).
+    // Monte Carlo options: stopping rules, adaptive sampling, sample ranges, error log
+    // (integrators/progressive.h, docs/progressive.md).
     double timeLimit = 0.0, targetError = 0.0;
     bool adaptive = false;
     std::string sampleRange, log, reference;

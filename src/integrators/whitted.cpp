@@ -314,7 +314,8 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
         ++context.totalInternalReflections;
         return L;
     }
-    // Radiance crossing the interface scales by T / eta^2 (docs/numerics.md, Fresnel).
+    // Radiance crossing the interface scales by T / eta^2 (docs/numerics.md, "Radiance
+    // across an interface").
     const Color weight = face.transmittance * ((1.0 - R) / (eta * eta));
     const Color refractedThroughput = throughput * weight;
     if (maxComponent(refractedThroughput) > scene_.limits.minContribution) {

@@ -184,7 +184,7 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
                     out.weight = Color(1.0);  // F / R
                 } else {
                     // Radiance crossing the interface scales by 1 / eta^2 (docs/numerics.md,
-                    // Fresnel); the Fresnel weight T / (1 - R) is 1.
+                    // "Radiance across an interface"); the Fresnel weight T / (1 - R) is 1.
                     out.wi = *split.transmitted;
                     out.weight = b.tint / (eta * eta);
                     out.transmission = true;

@@ -1,5 +1,5 @@
 #pragma once
-// Progressive Monte Carlo rendering (issue 5): passes over the whole image, each adding
+// Progressive Monte Carlo rendering (docs/progressive.md): passes over the whole image, each adding
 // samples to every pixel's Welford statistics (image/film.h), until a stopping rule
 // holds: a maximum sample count, a time limit, or a target estimated relative RMSE,
 // whichever comes first; or a cancel flag (SIGINT) set between passes.

@@ -192,7 +192,7 @@ TEST_P(RoughDielectricSampler, ChiSquareMatchesPdf) {
     const auto result = stat::chiSquareTest(
         [&](SampleStream& stream) -> std::optional<Vec3> {
             const double uc = stream.next();
-            const Vec2 u(stream.next(), stream.next());
+            const Vec2 u{stream.next(), stream.next()};  // braces: left to right
             const auto s = sampleRoughDielectric(bsdf, wo, uc, u);
             if (!s) return std::nullopt;
             return s->wi;
@@ -225,7 +225,7 @@ TEST(RoughDielectric, SamplesMatchEvalAndWeightIsBounded) {
                 for (int i = 0; i < 2000; ++i) {
                     SampleStream stream(7, static_cast<std::uint64_t>(thetaDeg), i);
                     const double uc = stream.next();
-                    const Vec2 u(stream.next(), stream.next());
+                    const Vec2 u{stream.next(), stream.next()};  // braces: left to right
                     const auto s = sampleRoughDielectric(bsdf, wo, uc, u);
                     if (!s) continue;
                     ++checked;
@@ -265,7 +265,7 @@ FurnaceEstimate furnace(const RoughDielectric& bsdf, const Vec3& wo, int n, std:
     for (int i = 0; i < n; ++i) {
         SampleStream stream(seed, 0, i);
         const double uc = stream.next();
-        const Vec2 u(stream.next(), stream.next());
+        const Vec2 u{stream.next(), stream.next()};  // braces: left to right
         const auto s = sampleRoughDielectric(bsdf, wo, uc, u, TransportMode::Importance);
         const double w = s ? s->weight : 0.0;
         const double r = s && !s->isTransmission ? w : 0.0;
@@ -459,7 +459,7 @@ TEST(RoughDielectric, NoNanOrInfAtLimits) {
                     for (int i = 0; i < 500; ++i) {
                         SampleStream stream(13, static_cast<std::uint64_t>(thetaDeg), i);
                         const double uc = stream.next();
-                        const Vec2 u(stream.next(), stream.next());
+                        const Vec2 u{stream.next(), stream.next()};  // braces: left to right
                         const auto s = sampleRoughDielectric(bsdf, wo, uc, u);
                         const Vec3 wAny = sampleUniformSphere({stream.next(), stream.next()});
                         const double f = evalRoughDielectric(bsdf, wo, wAny);

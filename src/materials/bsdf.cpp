@@ -194,7 +194,7 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
             [&](const RoughDielectricBsdf& b) {
                 const Frame frame = Frame::fromNormal(point.ns);  // ns is on ng's side
                 const double uc = stream.next();
-                const Vec2 u(stream.next(), stream.next());
+                const Vec2 u{stream.next(), stream.next()};  // braces: left to right
                 const auto sample = sampleRoughDielectric(b.interface, frame.toLocal(wo), uc, u);
                 if (!fromFrame(frame, sample)) return;
                 out.weight = sample->weight * (sample->isTransmission ? b.tint : Color(1.0));
@@ -204,7 +204,7 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
                 const DiffuseTransmission lobes = normalisedLobes(b);
                 const Frame frame = Frame::fromNormal(point.ns);
                 const double uc = stream.next();
-                const Vec2 u(stream.next(), stream.next());
+                const Vec2 u{stream.next(), stream.next()};  // braces: left to right
                 const auto sample = sampleDiffuseTransmission(lobes, frame.toLocal(wo), uc, u);
                 if (!fromFrame(frame, sample)) return;
                 out.weight = sample->isTransmission ? b.transmitted / lobes.transmittance

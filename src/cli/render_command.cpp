@@ -45,7 +45,15 @@ extern "C" void onInterrupt(int) {
     std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the program at once
 }
 
+// What the chosen renderer draws differently (the plan's rendererLimitations), said once
+// before it runs, never silently.
+void printLimitations(const Scene& scene, Renderer renderer) {
+    for (const std::string& note : rendererLimitations(scene, renderer))
+        std::fprintf(stderr, "snell: %s: %s\n", toString(renderer), note.c_str());
+}
+
 int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
+    printLimitations(scene, Renderer::MonteCarlo);
     ProgressiveOptions options;
     options.threads = args.threads;
     options.seed = args.seed;
@@ -152,8 +160,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
 int runRasterRender(const RenderArgs& args, Scene& scene) {
     RasterOptions options = args.raster;
     options.threads = args.threads;
-    for (const std::string& note : rendererLimitations(scene, Renderer::Raster))
-        std::fprintf(stderr, "snell: raster: %s\n", note.c_str());
+    printLimitations(scene, Renderer::Raster);
     const RasterResult result = renderRaster(scene, options);
     writeImage(args.output, result.image);
     const RasterStats& s = result.stats;
@@ -180,10 +187,7 @@ int runRender(const RenderArgs& args) {
     const Plan plan = makePlan(scene);
     const bool monteCarlo = args.mode == "mc" || (!args.modeGiven && plan.monteCarlo);
     if (monteCarlo) return runMonteCarloRender(args, scene);
-    if (plan.monteCarlo)
-        std::fprintf(
-            stderr,
-            "snell: warning: rough and milk glass need --mode mc; whitted renders them black\n");
+    printLimitations(scene, Renderer::Whitted);
     if (args.timeLimit > 0.0 || args.targetError > 0.0 || args.adaptive ||
         !args.sampleRange.empty() || !args.log.empty() || !args.reference.empty())
         throw UserError(

@@ -191,6 +191,11 @@ struct Importer {
             g ? factor3(g->pbrMetallicRoughness.baseColorFactor, Color(1.0)) : Color(1.0);
         const double roughness =
             std::clamp(g ? g->pbrMetallicRoughness.roughnessFactor : 1.0, 0.0, 1.0);
+        // The mapping of docs/gltf.md, "Materials": kd is the base colour; ka = 0.1 kd and
+        // ks = 0.2 (1 - r) are snell's own choices (no source: a modest ambient and lobe);
+        // the exponent is the Phong-Beckmann correspondence n = 2 / alpha^2 - 2 (Walter et
+        // al. 2007, "Microfacet Models for Refraction through Rough Surfaces") with glTF's
+        // alpha = r^2.
         m.local.kd = glm::clamp(base, 0.0, 1.0);
         m.local.ka = 0.1 * m.local.kd;
         m.local.ks = 0.2 * (1.0 - roughness);

@@ -64,16 +64,8 @@ Color ambientReflectance(const Bsdf& bsdf) {
     return phong ? phong->local.ka : Color(0.0);
 }
 
-bool hasNonDeltaLobes(const Bsdf& bsdf) {
-    return !std::holds_alternative<SmoothDielectricBsdf>(bsdf);
-}
-
-bool transmitsDiffusely(const Bsdf& bsdf) {
-    return std::holds_alternative<RoughDielectricBsdf>(bsdf) ||
-           std::holds_alternative<DiffuseTransmissionBsdf>(bsdf);
-}
-
-Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, const Vec3& wi) {
+Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
+                           const Vec3& wi) {
     // The lobes that cross the surface live in the frame of the outward shading normal;
     // where that frame and the geometric normal disagree about wi's side, nothing passes.
     auto inFrame = [&](auto&& f) -> Color {
@@ -85,7 +77,7 @@ Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, cons
     };
     return std::visit(
         Overloaded{
-            [&](const PhongBsdf& b) -> Color {
+            [&](const PhongBsdf& b) -> Color {  // evalBsdf's inline case, for completeness
                 return reflectDirect(b.model, b.local, point.shadingNormal(), wo, wi, Color(1.0));
             },
             [&](const SmoothDielectricBsdf&) -> Color { return Color(0.0); },

@@ -2,24 +2,6 @@
 
 namespace snell {
 
-ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, const Vec3& wo,
-                              bool withSurfaceFrame) {
-    ShadingPoint s;
-    s.p = hit.p;
-    s.ng = hit.ng;
-    s.ns = hit.ns;
-    s.pSmooth = hit.pSmooth;
-    s.smooth = hit.pSmooth != hit.p;
-    s.front = glm::dot(hit.ng, wo) >= 0.0;
-    s.featureSize = hit.featureSize;
-    s.object = hit.object;
-    s.primitive = hit.primitive;
-    s.material = hit.material;
-    if (withSurfaceFrame)
-        computeSurfaceFrame(scene.objects[static_cast<std::size_t>(hit.object)], hit, s);
-    return s;
-}
-
 namespace {
 
 // dp/du and dp/dv of a triangle from its edges and their uv extents (pbrt-v4,

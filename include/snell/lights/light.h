@@ -10,6 +10,7 @@
 // spot cone: the quantity that multiplies [Kd (L.N) + Ks (R.V)^n], i.e. f cos. A light
 // with area (a later type) returns the radiance arriving along wi and the solid-angle
 // pdf of having chosen wi, so the estimate is f cos incident / pdf for both kinds.
+#include <limits>
 #include <optional>
 #include <string>
 #include <variant>
@@ -93,17 +94,69 @@ struct LightSample {
 };
 
 // Distance attenuation of a point or spot light at distance r (metres).
-double attenuationFactor(const PointLight& light, double r);
+inline double attenuationFactor(const PointLight& light, double r) {
+    switch (light.attenuation) {
+        case Attenuation::InverseSquare:
+            return 1.0 / (r * r);
+        case Attenuation::Lecture:
+            return 1.0 / (r + light.lectureK);
+        case Attenuation::None:
+            return 1.0;
+    }
+    return 1.0;
+}
 
 // Spot cone factor for the angle theta between the spot axis and the direction from the
 // light to the point, given as cos(theta): lecture cos^p(theta) inside the cutoff, or the
 // KHR_lights_punctual inner/outer ramp; 0 outside the cutoff.
 double spotConeFactor(const SpotLight& light, double cosTheta);
 
+namespace light_detail {
+// A point or spot light seen from p; `cone(wi)` is the spot factor (1 for a point light).
+template <typename Cone>
+std::optional<LightSample> fromPosition(const PointLight& light, const Vec3& p, Cone&& cone) {
+    const Vec3 toLight = light.position - p;
+    const double r = glm::length(toLight);
+    if (!(r > 0.0)) return std::nullopt;
+    LightSample s;
+    s.wi = toLight * (1.0 / r);  // one division, not three
+    s.distance = r;
+    const double factor = attenuationFactor(light, r) * cone(s.wi);
+    if (factor <= 0.0) return std::nullopt;
+    s.incident = light.radiantIntensity * factor;
+    return s;
+}
+}  // namespace light_detail
+
 // The light arriving at p, or nullopt for ambient lights, points outside a spot cone and
 // points at the light itself. `u` are the two random numbers a light with area uses to
-// choose a point on itself; delta lights ignore them.
-std::optional<LightSample> sampleLi(const Light& light, const Vec3& p, const Vec2& u = Vec2(0.5));
+// choose a point on itself; delta lights ignore them. Inline: it runs for every light at
+// every shaded point.
+inline std::optional<LightSample> sampleLi(const Light& light, const Vec3& p,
+                                           const Vec2& /*u*/ = Vec2(0.5)) {
+    switch (light.type()) {
+        case LightType::Ambient:
+            return std::nullopt;
+        case LightType::Point:
+            return light_detail::fromPosition(*light.as<PointLight>(), p,
+                                              [](const Vec3&) { return 1.0; });
+        case LightType::Spot: {
+            const SpotLight& spot = *light.as<SpotLight>();
+            return light_detail::fromPosition(spot, p, [&](const Vec3& wi) {
+                return spotConeFactor(spot, glm::dot(-wi, spot.direction));
+            });
+        }
+        case LightType::Distant: {
+            const DistantLight& d = *light.as<DistantLight>();
+            LightSample s;
+            s.wi = -d.direction;
+            s.distance = std::numeric_limits<double>::infinity();
+            s.incident = d.irradiance;
+            return s;
+        }
+    }
+    return std::nullopt;
+}
 
 // The sum of Ia over the scene's ambient lights.
 Color ambientIntensity(const std::vector<Light>& lights);

@@ -14,6 +14,7 @@
 #include <variant>
 
 #include "snell/materials/material.h"
+#include "snell/materials/reflection_model.h"
 #include "snell/materials/rough_dielectric.h"
 #include "snell/sampling/rng.h"
 #include "snell/shading/shading_point.h"
@@ -79,12 +80,29 @@ Color ambientReflectance(const Bsdf& bsdf);
 
 // Whether evalBsdf can be non-zero (some lobe is not a delta), and whether light arriving
 // from the far side of the surface can reach wo through it.
-bool hasNonDeltaLobes(const Bsdf& bsdf);
-bool transmitsDiffusely(const Bsdf& bsdf);
+inline bool hasNonDeltaLobes(const Bsdf& bsdf) {
+    return !std::holds_alternative<SmoothDielectricBsdf>(bsdf);
+}
+inline bool transmitsDiffusely(const Bsdf& bsdf) {
+    return std::holds_alternative<RoughDielectricBsdf>(bsdf) ||
+           std::holds_alternative<DiffuseTransmissionBsdf>(bsdf);
+}
+
+// The lobes of the rough and diffuse transmitters (out of line; evalBsdf calls it).
+Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
+                           const Vec3& wi);
 
 // f(wo, wi) |cos theta_i| without the delta lobes; 0 where the shading frame and the
-// geometric normal disagree about wi's side.
-Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, const Vec3& wi);
+// geometric normal disagree about wi's side. The local model is evaluated inline: it is
+// the hot path of every renderer.
+inline Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
+                      const Vec3& wi) {
+    if (const auto* phong = std::get_if<PhongBsdf>(&bsdf))
+        return reflectDirect(phong->model, phong->local, point.shadingNormal(), wo, wi,
+                             Color(1.0));
+    if (std::holds_alternative<SmoothDielectricBsdf>(bsdf)) return Color(0.0);
+    return evalTransmittingBsdf(bsdf, point, wo, wi);
+}
 
 // Solid-angle density with which sampleBsdf produces wi (0 for delta lobes).
 double pdfBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, const Vec3& wi);

@@ -50,11 +50,28 @@ struct ShadingPoint {
     Vec3 shadingNormal() const { return front ? ns : -ns; }
 };
 
+void computeSurfaceFrame(const Object& object, const SurfaceHit& hit, ShadingPoint& point);
+
 // The shading point of an exact hit seen from wo. uv and its derivatives are computed only
 // when `withSurfaceFrame` (the plan says whether a material reads them): the sphere's cost
-// an acos and an atan2 per hit.
-ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, const Vec3& wo,
-                              bool withSurfaceFrame);
+// an acos and an atan2 per hit. Inline: it runs at every hit.
+inline ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, const Vec3& wo,
+                                     bool withSurfaceFrame) {
+    ShadingPoint s;
+    s.p = hit.p;
+    s.ng = hit.ng;
+    s.ns = hit.ns;
+    s.pSmooth = hit.pSmooth;
+    s.smooth = hit.pSmooth != hit.p;
+    s.front = glm::dot(hit.ng, wo) >= 0.0;
+    s.featureSize = hit.featureSize;
+    s.object = hit.object;
+    s.primitive = hit.primitive;
+    s.material = hit.material;
+    if (withSurfaceFrame)
+        computeSurfaceFrame(scene.objects[static_cast<std::size_t>(hit.object)], hit, s);
+    return s;
+}
 
 // uv, dpdu, dpdv, dndu, dndv of `point` on `object` (point.p, primitive and, for meshes,
 // the barycentrics in `hit`). Spheres: u = phi / 2 pi with phi = atan2(-z, x) around +y,

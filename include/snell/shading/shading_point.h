@@ -10,19 +10,10 @@
 // viewer (wo) is on the side ng points to. uv follows the shape's parameterisation
 // (surfaceFrame below); dpdu, dpdv are the derivatives of the position with respect to
 // it, dndu, dndv those of the shading normal.
-#include <array>
-
 #include "snell/accel/refine.h"
+#include "snell/textures/footprint.h"
 
 namespace snell {
-
-// The region of the texture seen by one pixel: its four corners mapped to uv, in
-// order around the pixel (ray differentials in the tracer, the perspective-correct uv at
-// the pixel corners in the rasterizer). `valid` is false where nothing computed it.
-struct UvFootprint {
-    std::array<Vec2, 4> corners{};
-    bool valid = false;
-};
 
 struct ShadingPoint {
     Vec3 p{0.0};   // world space, metres

@@ -65,10 +65,17 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
             for (int x = tile.x0; x < tile.x1; ++x) {
                 Color sum(0.0);
                 int kept = 0;
+                // The pixel's corner rays, when a texture filter reads the footprint.
+                const PixelCorners corners =
+                    plan.footprints ? pixelCorners(camera.position, x, y,
+                                                   [&](double fx, double fy) {
+                                                       return camera.rayDirection(fx, fy);
+                                                   })
+                                    : PixelCorners{};
                 for (int s = 0; s < spp; ++s) {
                     const Vec2 film = pixelSamplePosition(x, y, s, spp, options.seed, width);
                     const Color L = integrator.radiance(
-                        camera.position, camera.rayDirection(film.x, film.y), context);
+                        camera.position, camera.rayDirection(film.x, film.y), context, corners);
                     if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film (docs/design.md)
                         ++tileNonFinite[t];
                         continue;

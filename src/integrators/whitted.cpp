@@ -6,6 +6,7 @@
 #include "bench_probe.h"
 #include "shadow_origin.h"
 #include "snell/shading/direct_light.h"
+#include "snell/shading/environment.h"
 
 namespace snell {
 
@@ -33,7 +34,7 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const Accel& accel, con
       accel_(accel),
       plan_(plan),
       options_(options),
-      shading_{scene.model, scene.outsideIor, BsdfScope::Specular},
+      shading_{scene.model, scene.outsideIor, BsdfScope::Specular, &scene.textures},
       ambient_(ambientIntensity(scene.lights)),
       directLights_(directLights(scene.lights)) {
     for (const Object& o : scene.objects) {
@@ -99,17 +100,18 @@ MediumStack WhittedIntegrator::mediaAt(const Vec3& p) const {
     return media;
 }
 
-Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir,
-                                  TraceContext& context) const {
+Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, TraceContext& context,
+                                  const PixelCorners& corners) const {
     return radiance(origin, dir, origin == scene_.camera.position ? cameraMedia_ : mediaAt(origin),
-                    context);
+                    context, corners);
 }
 
 Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, const MediumStack& media,
-                                  TraceContext& context) const {
+                                  TraceContext& context, const PixelCorners& corners) const {
     Ray ray;
     ray.origin = origin;
     ray.dir = dir;
+    if (plan_.footprints) ray.corners = corners;
     if (context.bench)
         return trace(ray, RayKind::Primary, 0, Color(1.0), media, context, *context.bench);
     NoProbe probe;
@@ -123,8 +125,10 @@ Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, doubl
 }
 
 WhittedIntegrator::Ray WhittedIntegrator::spawn(const SurfaceHit& hit, const Vec3& point,
-                                                const Vec3& sideNormal, const Vec3& dir) const {
+                                                const Vec3& sideNormal, const Vec3& dir,
+                                                const PixelCorners& corners) const {
     Ray ray;
+    ray.corners = corners;
     ray.origin = accel_.spawnOrigin(point, sideNormal, dir, hit.featureSize);
     ray.dir = dir;
     ray.fromObject = hit.object;
@@ -162,17 +166,20 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
     context.counts.add(kind);
     probe.record(ray.origin, ray.dir, kInfinity, false, kind);
     const auto rayHit = accel_.intersect(ray.origin, ray.dir, kInfinity);
-    if (!rayHit) return scene_.background;
+    if (!rayHit) return escapedRadiance(scene_, ray.dir, ray.corners);
 
     const SurfaceHit hit = refineHit(scene_, ray.origin, ray.dir, *rayHit);
     if (isSelfHit(ray, hit)) ++context.selfHits;
     const Material& material = scene_.materials[static_cast<std::size_t>(hit.material)];
     const Vec3 wo = -ray.dir;
-    const ShadingPoint point = makeShadingPoint(scene_, hit, wo, plan_.surfaceFrames);
+    ShadingPoint point = makeShadingPoint(scene_, hit, wo, plan_.surfaceFrames || plan_.footprints);
+    const CornerHits cornerHits = hitTangentPlane(ray.corners, point);
+    point.footprint = uvFootprint(cornerHits, point);
     const Bsdf bsdf = evalMaterial(material, point, shading_);
-    Color L = emittedRadiance(material, point);
+    Color L = emittedRadiance(material, point, shading_);
     if (std::holds_alternative<SmoothDielectricBsdf>(bsdf))
-        return L + dielectric(ray, hit, point, depth, throughput, media, context, probe);
+        return L +
+               dielectric(ray, hit, point, cornerHits, depth, throughput, media, context, probe);
 
     // Ambient and every light that is not shadowed (shading/direct_light.h).
     const ShadowOrigins origins(accel_, point, options_.terminatorFix);
@@ -190,7 +197,8 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
     const Color mirrorThroughput = throughput * phong->kr;
     if (plan_.mirrorReflection && depth < scene_.limits.maxDepth &&
         maxComponent(mirrorThroughput) > scene_.limits.minContribution) {
-        L += phong->kr * trace(spawn(hit, hit.p, point.sideNormal(), mirrorDirection(point, wo)),
+        L += phong->kr * trace(spawn(hit, hit.p, point.sideNormal(), mirrorDirection(point, wo),
+                                     reflectCorners(ray.corners, cornerHits, point)),
                                RayKind::Reflection, depth + 1, mirrorThroughput, media, context,
                                probe);
     }
@@ -284,9 +292,9 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
 
 template <typename Probe>
 Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
-                                    const ShadingPoint& point, int depth, const Color& throughput,
-                                    const MediumStack& media, TraceContext& context,
-                                    Probe& probe) const {
+                                    const ShadingPoint& point, const CornerHits& cornerHits,
+                                    int depth, const Color& throughput, const MediumStack& media,
+                                    TraceContext& context, Probe& probe) const {
     if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
     const Vec3 wo = -ray.dir;
     const Vec3 sideNormal = point.sideNormal();
@@ -299,16 +307,18 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
         const Color weight = face.transmittance;
         const Color passThroughput = throughput * weight;
         if (maxComponent(passThroughput) <= scene_.limits.minContribution) return L;
-        return weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir), RayKind::Refraction,
-                              depth + 1, passThroughput, face.beyond, context, probe);
+        return weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir, ray.corners),
+                              RayKind::Refraction, depth + 1, passThroughput, face.beyond, context,
+                              probe);
     }
     // The shading normal bends both rays (materials/bsdf.h, splitDielectric).
     const DielectricSplit split = splitDielectric(point, wo, eta);
     const double R = split.reflectance;
     const Color reflectedThroughput = throughput * R;
     if (maxComponent(reflectedThroughput) > scene_.limits.minContribution) {
-        L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected), RayKind::Reflection,
-                       depth + 1, reflectedThroughput, media, context, probe);
+        L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
+                             reflectCorners(ray.corners, cornerHits, point)),
+                       RayKind::Reflection, depth + 1, reflectedThroughput, media, context, probe);
     }
     if (!split.transmitted) {
         ++context.totalInternalReflections;
@@ -319,7 +329,8 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     const Color weight = face.transmittance * ((1.0 - R) / (eta * eta));
     const Color refractedThroughput = throughput * weight;
     if (maxComponent(refractedThroughput) > scene_.limits.minContribution) {
-        L += weight * trace(spawn(hit, face.farPoint, sideNormal, *split.transmitted),
+        L += weight * trace(spawn(hit, face.farPoint, sideNormal, *split.transmitted,
+                                  refractCorners(ray.corners, cornerHits, point, eta)),
                             RayKind::Refraction, depth + 1, refractedThroughput, face.beyond,
                             context, probe);
     }

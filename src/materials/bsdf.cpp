@@ -29,34 +29,54 @@ DiffuseTransmission normalisedLobes(const DiffuseTransmissionBsdf& b) {
 
 }  // namespace
 
-Bsdf evalMaterial(const Material& material, const ShadingPoint& /*point*/,
-                  const ShadingContext& context) {
-    if (context.scope == BsdfScope::Local)
-        return PhongBsdf{context.model, material.local, Color(0.0)};
-    return std::visit(
-        Overloaded{
-            [&](const OpaqueMaterial& m) -> Bsdf {
-                return PhongBsdf{context.model, material.local, m.kr};
-            },
-            [&](const GlassMaterial& m) -> Bsdf {
-                return SmoothDielectricBsdf{m.ior, context.outsideIor, m.tint};
-            },
-            [&](const RoughGlassMaterial& m) -> Bsdf {
-                const double alpha = roughnessToAlpha(m.roughness);
-                if (context.scope == BsdfScope::Specular || effectivelySmooth(alpha) ||
-                    m.ior == context.outsideIor)
-                    return SmoothDielectricBsdf{m.ior, context.outsideIor, m.tint};
-                return RoughDielectricBsdf{{alpha, m.ior, context.outsideIor}, m.tint};
-            },
-            [&](const DiffuseTransmissionMaterial& m) -> Bsdf {
-                return DiffuseTransmissionBsdf{m.transmittedFraction, m.reflectedFraction};
-            },
-        },
-        material.kind);
+Color materialColor(const Material& material, ColorSlot slot, const Color& constant,
+                    const ShadingPoint& point, const ShadingContext& context) {
+    const int t = material.texture(slot);
+    if (t < 0) return constant;
+    SNELL_CHECK(context.textures && point.hasSurfaceFrame);
+    return constant * lookupTexture((*context.textures)[static_cast<std::size_t>(t)], point.uv,
+                                    point.footprint);
 }
 
-Color emittedRadiance(const Material& material, const ShadingPoint& /*point*/) {
-    return material.emission;
+Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
+                  const ShadingContext& context) {
+    auto color = [&](ColorSlot slot, const Color& constant) {
+        return materialColor(material, slot, constant, point, context);
+    };
+    LocalTerms local = material.local;
+    if (material.textured()) {
+        local.ka = color(ColorSlot::Ka, local.ka);
+        local.kd = color(ColorSlot::Kd, local.kd);
+    }
+    if (context.scope == BsdfScope::Local) return PhongBsdf{context.model, local, Color(0.0)};
+    return std::visit(Overloaded{
+                          [&](const OpaqueMaterial& m) -> Bsdf {
+                              return PhongBsdf{context.model, local, color(ColorSlot::Kr, m.kr)};
+                          },
+                          [&](const GlassMaterial& m) -> Bsdf {
+                              return SmoothDielectricBsdf{m.ior, context.outsideIor,
+                                                          color(ColorSlot::Transmittance, m.tint)};
+                          },
+                          [&](const RoughGlassMaterial& m) -> Bsdf {
+                              const double alpha = roughnessToAlpha(m.roughness);
+                              const Color tint = color(ColorSlot::Transmittance, m.tint);
+                              if (context.scope == BsdfScope::Specular ||
+                                  effectivelySmooth(alpha) || m.ior == context.outsideIor)
+                                  return SmoothDielectricBsdf{m.ior, context.outsideIor, tint};
+                              return RoughDielectricBsdf{{alpha, m.ior, context.outsideIor}, tint};
+                          },
+                          [&](const DiffuseTransmissionMaterial& m) -> Bsdf {
+                              return DiffuseTransmissionBsdf{
+                                  color(ColorSlot::Transmittance, m.transmittedFraction),
+                                  color(ColorSlot::Reflectance, m.reflectedFraction)};
+                          },
+                      },
+                      material.kind);
+}
+
+Color emittedRadiance(const Material& material, const ShadingPoint& point,
+                      const ShadingContext& context) {
+    return materialColor(material, ColorSlot::Emission, material.emission, point, context);
 }
 
 Color ambientReflectance(const Bsdf& bsdf) {

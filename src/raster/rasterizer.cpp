@@ -10,7 +10,9 @@
 #include "pipeline.h"
 #include "snell/camera/camera.h"
 #include "snell/core/error.h"
+#include "snell/scene/plan.h"
 #include "snell/shading/direct_light.h"
+#include "snell/shading/environment.h"
 
 namespace snell {
 
@@ -46,41 +48,58 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 // Everything the stages share: the scene's lights and the shading rules of the layer.
 struct FrameSetup {
     const Scene& scene;
+    const PinholeCamera& camera;
     std::vector<const Light*> lights;  // the direct lights, in scene order
     Color ambient;
     ShadingContext shading;
     Vec3 eye;
+    bool textured;    // a material in use reads uv
+    bool footprints;  // a texture filter reads the pixel footprint
 
-    explicit FrameSetup(const Scene& s, const Vec3& eyePosition)
+    FrameSetup(const Scene& s, const PinholeCamera& c)
         : scene(s),
+          camera(c),
           lights(directLights(s.lights)),
           ambient(ambientIntensity(s.lights)),
-          shading{s.model, s.outsideIor, BsdfScope::Local},
-          eye(eyePosition) {}
+          shading{s.model, s.outsideIor, BsdfScope::Local, &s.textures},
+          eye(c.position),
+          textured(materialsReadSurfaceFrames(s)),
+          footprints(texturesNeedFootprints(s)) {}
     int lightCount() const { return static_cast<int>(lights.size()); }
     const Material& material(const RasterMesh& mesh) const {
         return scene.materials[static_cast<std::size_t>(mesh.material)];
     }
 };
 
-// A point of a face with a known normal (a vertex, a face centroid), seen from the eye.
-ShadingPoint pointWithNormal(const Vec3& p, const Vec3& n) {
+// A point of a face with a known normal and uv (a vertex, a face centroid), seen from the
+// eye. Textures are read there without a footprint (Gouraud and flat shading light vertices
+// and faces, not pixels).
+ShadingPoint pointWithNormal(const Vec3& p, const Vec3& n, const Vec2& uv = Vec2(0.0)) {
     ShadingPoint point;
     point.p = point.pSmooth = p;
     point.ng = point.ns = n;
+    point.uv = uv;
+    point.hasSurfaceFrame = true;
     return point;
+}
+
+// The uv of a raster vertex: the mesh's own, or none (a mesh without uvs reads the
+// barycentrics, which a vertex cannot say; its corner's are used).
+Vec2 vertexUv(const RasterMesh& mesh, std::size_t v) {
+    return mesh.uvs.empty() ? Vec2(0.0) : mesh.uvs[v];
 }
 
 // Emission plus Ka Ia: what a surface shows with every direct light shadowed.
 Color unlitColor(const FrameSetup& frame, const Material& material, const ShadingPoint& point,
                  const Bsdf& bsdf) {
-    return emittedRadiance(material, point) + ambientReflectance(bsdf) * frame.ambient;
+    return emittedRadiance(material, point, frame.shading) +
+           ambientReflectance(bsdf) * frame.ambient;
 }
 
 // Light l's unshadowed contribution at a point of known normal (Gouraud vertices, flat faces).
 Color lightAt(const FrameSetup& frame, const Material& material, const Vec3& p, const Vec3& n,
-              int l) {
-    const ShadingPoint point = pointWithNormal(p, n);
+              const Vec2& uv, int l) {
+    const ShadingPoint point = pointWithNormal(p, n, uv);
     const Bsdf bsdf = evalMaterial(material, point, frame.shading);
     const auto c = unshadowedLight(*frame.lights[static_cast<std::size_t>(l)], point, bsdf,
                                    glm::normalize(frame.eye - p));
@@ -187,14 +206,15 @@ void vertexAttributes(const FrameSetup& frame, const RasterMesh& mesh, Shading s
                             double* out =
                                 (side == 0 ? setup.front.data() : setup.back.data()) + v * stride;
                             const Vec3 nv = side == 0 ? mesh.normals[v] : -mesh.normals[v];
-                            const ShadingPoint point = pointWithNormal(p, nv);
+                            const ShadingPoint point = pointWithNormal(p, nv, vertexUv(mesh, v));
                             const Color base =
                                 unlitColor(frame, material, point,
                                            evalMaterial(material, point, frame.shading));
                             out[0] = p.x, out[1] = p.y, out[2] = p.z;
                             out[3] = base.r, out[4] = base.g, out[5] = base.b;
                             for (int l = 0; l < frame.lightCount(); ++l) {
-                                const Color c = lightAt(frame, material, p, nv, l);
+                                const Color c =
+                                    lightAt(frame, material, p, nv, vertexUv(mesh, v), l);
                                 out[6 + 3 * l] = c.r, out[7 + 3 * l] = c.g, out[8 + 3 * l] = c.b;
                             }
                         }
@@ -216,15 +236,17 @@ void faceColors(const FrameSetup& frame, const RasterMesh& mesh, tbb::task_arena
             const glm::uvec3 tri = mesh.triangles[t];
             const Vec3 centroid =
                 (mesh.positions[tri.x] + mesh.positions[tri.y] + mesh.positions[tri.z]) / 3.0;
+            const Vec2 uv =
+                (vertexUv(mesh, tri.x) + vertexUv(mesh, tri.y) + vertexUv(mesh, tri.z)) / 3.0;
             for (int side = 0; side < sides; ++side) {
                 const Vec3 nf = side == 0 ? mesh.faceNormals[t] : -mesh.faceNormals[t];
-                const ShadingPoint point = pointWithNormal(centroid, nf);
+                const ShadingPoint point = pointWithNormal(centroid, nf, uv);
                 Color* out =
                     setup.faceColors.data() + (2 * t + static_cast<std::size_t>(side)) * perFace;
                 out[0] = unlitColor(frame, material, point,
                                     evalMaterial(material, point, frame.shading));
                 for (int l = 0; l < frame.lightCount(); ++l)
-                    out[1 + l] = lightAt(frame, material, centroid, nf, l);
+                    out[1 + l] = lightAt(frame, material, centroid, nf, uv, l);
             }
         });
     });
@@ -302,11 +324,31 @@ Color shadeGouraud(const double* a, int lightCount, Visibility&& visibility) {
 }
 
 // Phong: the shading layer at the interpolated normal, as the ray tracer evaluates a hit.
+// uv and its derivatives at a fragment of `triangle` (as the tracer's mesh hits), and the
+// footprint of pixel (x, y): its corner rays met with the triangle's plane.
+void fragmentSurfaceFrame(const FrameSetup& frame, const RasterMesh& mesh, int triangle, int x,
+                          int y, ShadingPoint& point) {
+    const glm::uvec3 tri = mesh.triangles[static_cast<std::size_t>(triangle)];
+    TriangleAttributes t;
+    t.hasUvs = !mesh.uvs.empty();
+    for (int k = 0; k < 3; ++k) {
+        t.positions[static_cast<std::size_t>(k)] = mesh.positions[tri[k]];
+        if (t.hasUvs) t.uvs[static_cast<std::size_t>(k)] = mesh.uvs[tri[k]];
+    }
+    triangleSurfaceFrame(t, triangleBarycentric(t.positions, point.p), point.ng, point);
+    if (!frame.footprints) return;
+    const PixelCorners corners = pixelCorners(
+        frame.eye, x, y, [&](double fx, double fy) { return frame.camera.rayDirection(fx, fy); });
+    point.footprint = uvFootprint(hitTangentPlane(corners, point), point);
+}
+
 template <typename Visibility>
-Color shadePhong(const FrameSetup& frame, const Material& material, const double* a, const Vec3& ng,
-                 bool front, bool smooth, Visibility&& visibility) {
+Color shadePhong(const FrameSetup& frame, const RasterMesh& mesh, const Material& material,
+                 const double* a, int triangle, int x, int y, bool front, bool smooth,
+                 Visibility&& visibility) {
     ShadingPoint point;
     point.p = point.pSmooth = Vec3(a[0], a[1], a[2]);
+    const Vec3 ng = mesh.faceNormals[static_cast<std::size_t>(triangle)];
     point.ng = ng;
     Vec3 ns(a[3], a[4], a[5]);
     const double length = glm::length(ns);
@@ -314,6 +356,7 @@ Color shadePhong(const FrameSetup& frame, const Material& material, const double
     point.ns = glm::dot(ns, ng) < 0.0 ? -ns : ns;
     point.front = front;
     point.smooth = smooth;
+    if (frame.textured) fragmentSurfaceFrame(frame, mesh, triangle, x, y, point);
     const Vec3 wo = glm::normalize(frame.eye - point.p);
     const Bsdf bsdf = evalMaterial(material, point, frame.shading);
     return directLight(
@@ -342,7 +385,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     RasterResult result;
     RasterStats& stats = result.stats;
-    const FrameSetup frame(scene, camera.position);
+    const FrameSetup frame(scene, camera);
     const int lightCount = frame.lightCount();
 
     auto stageStart = std::chrono::steady_clock::now();
@@ -384,8 +427,18 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         result.objectIds.assign(pixelCount, -1);
         result.triangleIds.assign(pixelCount, -1);
     }
+    // Pixels no triangle covers show what escapes there: the background or the environment.
     for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) result.image.set(x, y, scene.background);
+        for (int x = 0; x < width; ++x)
+            result.image.set(x, y,
+                             scene.environment
+                                 ? escapedRadiance(scene, camera.rayDirection(x + 0.5, y + 0.5),
+                                                   pixelCorners(camera.position, x, y,
+                                                                [&](double fx, double fy) {
+                                                                    return camera.rayDirection(fx,
+                                                                                               fy);
+                                                                }))
+                                 : scene.background);
     std::vector<PipelineStats> bandStats(static_cast<std::size_t>(bandCount));
 
     auto drawBand = [&](int band) {
@@ -426,7 +479,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                         L = shadeGouraud(a, lightCount, visibility);
                         break;
                     case Shading::Phong:
-                        L = shadePhong(frame, material, a, ng, front,
+                        L = shadePhong(frame, mesh, material, a, triangle, x, y, front,
                                        setup.smooth[static_cast<std::size_t>(triangle)] != 0,
                                        visibility);
                         break;

@@ -2,6 +2,8 @@
 
 #include <ostream>
 
+#include "snell/scene/scene_textures.h"
+
 namespace snell {
 
 namespace {
@@ -27,8 +29,18 @@ const char* toString(Renderer r) {
     return "?";
 }
 
-bool materialsReadSurfaceFrames(const Scene&) {
-    return false;  // no material parameter is textured yet
+bool materialsReadSurfaceFrames(const Scene& scene) {
+    const std::vector<bool> used = materialsInUse(scene);
+    for (std::size_t i = 0; i < scene.materials.size(); ++i)
+        if (used[i] && scene.materials[i].textured()) return true;
+    return false;
+}
+
+bool texturesNeedFootprints(const Scene& scene) {
+    const std::vector<bool> used = texturesInUse(scene);
+    for (std::size_t i = 0; i < scene.textures.size(); ++i)
+        if (used[i] && scene.textures[i].needsFootprint()) return true;
+    return false;
 }
 
 std::vector<std::string> rendererLimitations(const Scene& scene, Renderer renderer) {
@@ -106,6 +118,7 @@ Plan makePlan(const Scene& scene) {
         plan.emission |= maxComponent(m.emission) > 0.0;
     }
     plan.surfaceFrames = materialsReadSurfaceFrames(scene);
+    plan.footprints = texturesNeedFootprints(scene);
     const bool geometry = !scene.objects.empty();
     const bool recursion = scene.limits.maxDepth > 0;
 
@@ -143,6 +156,13 @@ Plan makePlan(const Scene& scene) {
                                : (!anyGlass ? "no glass material in use" : "max_depth = 0")});
     plan.stages.push_back(
         {"emission", plan.emission, plan.emission ? "a material emits" : "no emitting material"});
+    plan.stages.push_back(
+        {"textures", plan.surfaceFrames || scene.environment.has_value(),
+         plan.surfaceFrames || scene.environment
+             ? std::string("uv at every hit") +
+                   (plan.footprints ? ", pixel footprints (ray differentials)" : "") +
+                   (scene.environment ? ", environment map" : "")
+             : "no material in use is textured"});
     plan.monteCarlo = geometry && plan.monteCarlo;
     plan.stages.push_back(
         {"monte carlo", plan.monteCarlo,
@@ -188,6 +208,7 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
         os << ", kd " << m.local.kd << ", ks " << m.local.ks << ", n " << m.local.exponent
            << ", kr " << m.mirror() << "\n";
     }
+    printTextures(os, scene);
     os << "stages:\n";
     for (const Stage& s : plan.stages)
         os << "  " << (s.used ? "[run]  " : "[skip] ") << s.name << ": " << s.reason << "\n";

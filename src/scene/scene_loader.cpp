@@ -1,6 +1,7 @@
 #include "snell/scene/scene_loader.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <glm/gtc/matrix_transform.hpp>
@@ -12,6 +13,7 @@
 #include "json_locations.h"
 #include "json_reader.h"
 #include "snell/core/error.h"
+#include "snell/scene/scene_textures.h"
 
 namespace snell {
 
@@ -53,9 +55,97 @@ void readCamera(ObjectReader r, Camera& camera) {
     r.finish();
 }
 
+// [a, b] of two numbers; `positive` requires both > 0.
+Vec2 readVec2(ObjectReader& r, const std::string& key, const Vec2& fallback, bool positive,
+              const std::string& what) {
+    if (!r.has(key)) return fallback;
+    const json& v = r.raw(key);
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number() ||
+        (positive && !(v[0].get<double>() > 0.0 && v[1].get<double>() > 0.0)))
+        r.failAt(key, "expected " + what + " [" + (positive ? "su, sv] > 0" : "u, v]") + ", got " +
+                          describe(v));
+    return {v[0].get<double>(), v[1].get<double>()};
+}
+
+// Where relative texture paths start: the scene file's folder.
+std::filesystem::path sceneFolder(const ParseContext& context) {
+    const std::filesystem::path parent = std::filesystem::path(context.source).parent_path();
+    return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+const std::map<std::string, TextureFilter> kTextureFilters = {
+    {"point", TextureFilter::Point},
+    {"bilinear", TextureFilter::Bilinear},
+    {"footprint", TextureFilter::Footprint},
+    {"trilinear", TextureFilter::Trilinear},
+    {"ewa", TextureFilter::Ewa}};
+
+// An image file texture's keys shared by material textures and the environment.
+void readTextureFile(ObjectReader& t, TextureSpec& spec) {
+    if (!t.has("file")) t.fail("an image texture needs \"file\"");
+    const std::string file = t.string("file", "");
+    std::filesystem::path path(file);
+    if (path.is_relative()) path = sceneFolder(t.context()) / path;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        t.failAt("file", "cannot open the texture file \"" + path.string() + "\"");
+    spec.file = path.string();
+    spec.colorspace = t.choice<TextureColorspace>(
+        "colorspace", textureColorspaceFor(spec.file),
+        {{"srgb", TextureColorspace::Srgb}, {"linear", TextureColorspace::Linear}});
+    spec.filter = t.choice<TextureFilter>("filter", spec.filter, kTextureFilters);
+}
+
+// {"texture": "image" | "checker", ...} (docs/scene-format.md, "textures").
+TextureSpec readTexture(ObjectReader t, const std::string& origin) {
+    TextureSpec spec;
+    spec.origin = origin;
+    if (!t.has("texture")) t.fail("a texture needs \"texture\": \"image\" or \"checker\"");
+    spec.source = t.choice<TextureSpec::Source>(
+        "texture", spec.source,
+        {{"image", TextureSpec::Source::Image}, {"checker", TextureSpec::Source::Checker}});
+    spec.uvScale = readVec2(t, "uv_scale", spec.uvScale, true, "a uv scale");
+    spec.uvOffset = readVec2(t, "uv_offset", spec.uvOffset, false, "a uv offset");
+    if (spec.source == TextureSpec::Source::Image) {
+        readTextureFile(t, spec);
+        spec.wrap = t.choice<TextureWrap>("wrap", spec.wrap,
+                                          {{"repeat", TextureWrap::Repeat},
+                                           {"clamp", TextureWrap::Clamp},
+                                           {"mirror", TextureWrap::Mirror}});
+    } else {
+        spec.filter = t.choice<TextureFilter>("filter", spec.filter, kTextureFilters);
+        if (!t.has("colors")) t.fail("a checker needs \"colors\": [c0, c1]");
+        const json& colors = t.raw("colors");
+        if (!colors.is_array() || colors.size() != 2)
+            t.failAt("colors", "expected two colours [c0, c1], got " + describe(colors));
+        for (std::size_t i = 0; i < 2; ++i) {
+            const json& c = colors[i];
+            const std::string path = t.pathOf("colors") + "[" + std::to_string(i) + "]";
+            spec.colors[i] = c.is_number()
+                                 ? Color(t.checkedNumber(c, path, 0.0, kHuge, "a colour", false))
+                                 : t.checkedVec3(c, path, "a colour [r, g, b]");
+            if (glm::any(glm::lessThan(spec.colors[i], Color(0.0))))
+                t.context().fail(path, "colour channels must not be negative");
+        }
+    }
+    t.finish();
+    return spec;
+}
+
+// A colour-valued material key: a colour, or a texture object, which then multiplies 1.
+Color readColorParam(ObjectReader& r, const std::string& key, const Color& fallback, double hi,
+                     ColorSlot slot, Material& m, std::vector<TextureSpec>& textures) {
+    if (!r.has(key) || !r.raw(key).is_object()) return r.color(key, fallback, hi);
+    m.textures[static_cast<std::size_t>(slot)] = static_cast<int>(textures.size());
+    textures.push_back(
+        readTexture(ObjectReader(r.context(), r.raw(key), r.pathOf(key)), r.pathOf(key)));
+    return Color(1.0);
+}
+
 // `shadowTransmissionDefault`: the scene's top-level "shadow_transmission" (false if absent),
 // which glass materials take unless they set their own. Defaults come from material.h.
-Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransmissionDefault) {
+Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransmissionDefault,
+                      std::vector<TextureSpec>& textures) {
     const MaterialType type =
         r.choice<MaterialType>("type", MaterialType::Opaque,
                                {{"opaque", MaterialType::Opaque},
@@ -80,11 +170,14 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     Material m = makeMaterial(std::move(kind));
     m.name = name;
     LocalTerms& local = m.local;
-    local.ka = r.color("ka", local.ka, 1.0);
-    local.kd = r.color("kd", local.kd, 1.0);
+    auto color = [&](const char* key, const Color& fallback, double hi, ColorSlot slot) {
+        return readColorParam(r, key, fallback, hi, slot, m, textures);
+    };
+    local.ka = color("ka", local.ka, 1.0, ColorSlot::Ka);
+    local.kd = color("kd", local.kd, 1.0, ColorSlot::Kd);
     local.ks = r.number("ks", local.ks, 0.0, 1.0, "a scalar specular reflectance");
     local.exponent = r.number("n", local.exponent, 0.0, 1e6, "a Phong exponent");
-    m.emission = r.color("emission", m.emission);
+    m.emission = color("emission", m.emission, 1e30, ColorSlot::Emission);
     // Keys of one type given to another are errors, not silently ignored.
     auto only = [&](const char* key, bool allowed, const char* types) {
         if (!allowed && r.has(key))
@@ -97,7 +190,8 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     only("shadow_transmission", m.isDielectric(), "\"glass\" or \"rough_glass\"");
     only("transmittance", type != MaterialType::Opaque,
          "\"glass\", \"rough_glass\" or \"diffuse_transmission\"");
-    if (auto* opaque = m.as<OpaqueMaterial>()) opaque->kr = r.color("kr", opaque->kr, 1.0);
+    if (auto* opaque = m.as<OpaqueMaterial>())
+        opaque->kr = color("kr", opaque->kr, 1.0, ColorSlot::Kr);
     GlassMaterial* glass = m.as<GlassMaterial>();
     if (auto* rough = m.as<RoughGlassMaterial>()) {
         rough->roughness = r.number("roughness", rough->roughness, 0.0, 1.0,
@@ -106,12 +200,14 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     }
     if (glass) {
         glass->ior = r.number("ior", glass->ior, 1.0, 100.0, "an index of refraction");
-        glass->tint = r.color("transmittance", glass->tint, 1.0);
+        glass->tint = color("transmittance", glass->tint, 1.0, ColorSlot::Transmittance);
         glass->shadowTransmission = r.boolean("shadow_transmission", shadowTransmissionDefault);
     }
     if (auto* milk = m.as<DiffuseTransmissionMaterial>()) {
-        milk->transmittedFraction = r.color("transmittance", milk->transmittedFraction, 1.0);
-        milk->reflectedFraction = r.color("reflectance", milk->reflectedFraction, 1.0);
+        milk->transmittedFraction =
+            color("transmittance", milk->transmittedFraction, 1.0, ColorSlot::Transmittance);
+        milk->reflectedFraction =
+            color("reflectance", milk->reflectedFraction, 1.0, ColorSlot::Reflectance);
         for (int c = 0; c < 3; ++c)
             if (milk->transmittedFraction[c] + milk->reflectedFraction[c] > 1.0)
                 r.failAt("reflectance",
@@ -139,14 +235,18 @@ struct Transform {
     Vec3 point(const Vec3& p) const { return translate + rotation * (scale * p); }
 };
 
-Transform readTransform(ObjectReader r) {
-    Transform t;
-    t.translate = r.vec3("translate", t.translate, "a translation in metres");
-    const Vec3 rotate = r.vec3("rotate", Vec3(0.0), "Euler angles in degrees");
+// Rz * Ry * Rx: Euler angles in degrees, applied X, then Y, then Z.
+Mat3 rotationFromDegrees(const Vec3& rotate) {
     const Mat4 rx = glm::rotate(Mat4(1.0), radians(rotate.x), Vec3(1, 0, 0));
     const Mat4 ry = glm::rotate(Mat4(1.0), radians(rotate.y), Vec3(0, 1, 0));
     const Mat4 rz = glm::rotate(Mat4(1.0), radians(rotate.z), Vec3(0, 0, 1));
-    t.rotation = Mat3(rz * ry * rx);
+    return Mat3(rz * ry * rx);
+}
+
+Transform readTransform(ObjectReader r) {
+    Transform t;
+    t.translate = r.vec3("translate", t.translate, "a translation in metres");
+    t.rotation = rotationFromDegrees(r.vec3("rotate", Vec3(0.0), "Euler angles in degrees"));
     if (r.has("scale")) {
         const json& s = r.raw("scale");
         t.scale =
@@ -365,6 +465,24 @@ Scene readScene(const json& root, const ParseContext& context) {
         "reflection_model", scene.model,
         {{"lecture", ReflectionModel::Lecture}, {"physical", ReflectionModel::Physical}});
     scene.background = r.color("background", scene.background);
+    if (r.has("environment")) {
+        if (r.has("background"))
+            r.failAt("environment", "give either \"environment\" or \"background\", not both");
+        ObjectReader e(context, r.raw("environment"), "environment");
+        TextureSpec spec;
+        spec.origin = "environment";
+        spec.wrap = TextureWrap::Clamp;  // v clamps at the poles; u is continuous at the seam
+        readTextureFile(e, spec);
+        EnvironmentMap environment;
+        environment.intensity =
+            e.number("intensity", environment.intensity, 0.0, kHuge, "a radiance scale");
+        environment.worldFromMap =
+            rotationFromDegrees(e.vec3("rotate", Vec3(0.0), "Euler angles in degrees"));
+        e.finish();
+        environment.texture = static_cast<int>(scene.textures.size());
+        scene.textures.push_back(spec);
+        scene.environment = environment;
+    }
     scene.outsideIor =
         r.number("outside_ior", scene.outsideIor, 1.0, 100.0, "an index of refraction");
     scene.limits.maxDepth =
@@ -381,8 +499,9 @@ Scene readScene(const json& root, const ParseContext& context) {
         if (!materials.is_object()) r.failAt("materials", "expected an object of named materials");
         for (const auto& [name, value] : materials.items()) {
             materialIndex[name] = static_cast<int>(scene.materials.size());
-            scene.materials.push_back(readMaterial(
-                ObjectReader(context, value, "materials." + name), name, shadowTransmission));
+            scene.materials.push_back(
+                readMaterial(ObjectReader(context, value, "materials." + name), name,
+                             shadowTransmission, scene.textures));
         }
     }
     if (!materialIndex.count("default")) {
@@ -404,6 +523,7 @@ Scene readScene(const json& root, const ParseContext& context) {
     });
     readArray("lights", [&](ObjectReader l) { scene.lights.push_back(readLight(std::move(l))); });
     r.finish();
+    decodeTextures(scene);
     return scene;
 }
 

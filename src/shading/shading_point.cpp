@@ -19,6 +19,37 @@ bool triangleDerivatives(const Vec3& e1, const Vec3& e2, const Vec2& duv1, const
 
 }  // namespace
 
+Vec2 triangleBarycentric(const std::array<Vec3, 3>& positions, const Vec3& p) {
+    const Vec3 e1 = positions[1] - positions[0], e2 = positions[2] - positions[0];
+    const Vec3 n = glm::cross(e1, e2);
+    const double invArea2 = 1.0 / glm::dot(n, n);
+    const Vec3 local = p - positions[0];
+    return {glm::dot(glm::cross(local, e2), n) * invArea2,
+            glm::dot(glm::cross(e1, local), n) * invArea2};
+}
+
+void triangleSurfaceFrame(const TriangleAttributes& t, const Vec2& barycentric, const Vec3& ng,
+                          ShadingPoint& point) {
+    const double b1 = barycentric.x, b2 = barycentric.y, b0 = 1.0 - b1 - b2;
+    point.uv = t.hasUvs ? b0 * t.uvs[0] + b1 * t.uvs[1] + b2 * t.uvs[2] : barycentric;
+    const Vec3 e1 = t.positions[1] - t.positions[0], e2 = t.positions[2] - t.positions[0];
+    Vec2 duv1(1.0, 0.0), duv2(0.0, 1.0);  // without uvs, uv = the barycentrics
+    if (t.hasUvs) {
+        duv1 = t.uvs[1] - t.uvs[0];
+        duv2 = t.uvs[2] - t.uvs[0];
+    }
+    if (!triangleDerivatives(e1, e2, duv1, duv2, point.dpdu, point.dpdv)) {
+        const Frame f = Frame::fromNormal(ng);  // any tangent frame
+        point.dpdu = f.s;
+        point.dpdv = f.t;
+    }
+    point.dndu = point.dndv = Vec3(0.0);
+    if (t.hasNormals)
+        triangleDerivatives(t.normals[1] - t.normals[0], t.normals[2] - t.normals[0], duv1, duv2,
+                            point.dndu, point.dndv);
+    point.hasSurfaceFrame = true;
+}
+
 void computeSurfaceFrame(const Object& object, const SurfaceHit& hit, ShadingPoint& point) {
     point.uv = surfaceUv(object, hit);
     switch (object.shape) {
@@ -51,23 +82,15 @@ void computeSurfaceFrame(const Object& object, const SurfaceHit& hit, ShadingPoi
         case ShapeType::Mesh: {
             const Mesh& m = object.mesh;
             const glm::uvec3 tri = m.triangles[static_cast<std::size_t>(hit.primitive)];
-            const Vec3 e1 = m.positions[tri.y] - m.positions[tri.x];
-            const Vec3 e2 = m.positions[tri.z] - m.positions[tri.x];
-            Vec2 duv1(1.0, 0.0), duv2(0.0, 1.0);  // without uvs, uv = the barycentrics
-            if (!m.uvs.empty()) {
-                duv1 = m.uvs[tri.y] - m.uvs[tri.x];
-                duv2 = m.uvs[tri.z] - m.uvs[tri.x];
+            TriangleAttributes t;
+            t.hasUvs = !m.uvs.empty();
+            t.hasNormals = !m.normals.empty();
+            for (int k = 0; k < 3; ++k) {
+                t.positions[static_cast<std::size_t>(k)] = m.positions[tri[k]];
+                if (t.hasUvs) t.uvs[static_cast<std::size_t>(k)] = m.uvs[tri[k]];
+                if (t.hasNormals) t.normals[static_cast<std::size_t>(k)] = m.normals[tri[k]];
             }
-            if (!triangleDerivatives(e1, e2, duv1, duv2, point.dpdu, point.dpdv)) {
-                const Frame f = Frame::fromNormal(hit.ng);  // any tangent frame
-                point.dpdu = f.s;
-                point.dpdv = f.t;
-            }
-            point.dndu = point.dndv = Vec3(0.0);
-            if (!m.normals.empty())
-                triangleDerivatives(m.normals[tri.y] - m.normals[tri.x],
-                                    m.normals[tri.z] - m.normals[tri.x], duv1, duv2, point.dndu,
-                                    point.dndv);
+            triangleSurfaceFrame(t, hit.barycentric, hit.ng, point);
             break;
         }
     }

@@ -40,6 +40,7 @@
 #include "snell/materials/bsdf.h"
 #include "snell/sampling/rng.h"
 #include "snell/scene/scene.h"
+#include "snell/shading/pixel_footprint.h"
 
 namespace snell {
 
@@ -60,10 +61,12 @@ class PathTracer {
 
     // One sample of the radiance arriving at `origin` along -dir (dir unit). The random
     // numbers come from `stream` in a fixed order, so a (pixel, sample) key fixes the path.
-    Color radiance(const Vec3& origin, const Vec3& dir, SampleStream& stream,
-                   PathContext& context) const;
+    // `pixel`: the pixel's corner rays, for textures filtered over the pixel footprint.
+    Color radiance(const Vec3& origin, const Vec3& dir, SampleStream& stream, PathContext& context,
+                   const PixelCorners& pixel = {}) const;
 
     const PathOptions& options() const { return options_; }
+    bool footprints() const { return footprints_; }
 
   private:
     const Scene& scene_;
@@ -71,6 +74,7 @@ class PathTracer {
     PathOptions options_;
     ShadingContext shading_;
     bool surfaceFrames_ = false;  // a material reads uv (materialsReadSurfaceFrames)
+    bool footprints_ = false;     // a texture filter reads the footprint
     Color ambient_;
     std::vector<const Light*> directLights_;
 };

@@ -21,6 +21,7 @@
 #include "snell/integrators/ray_counts.h"
 #include "snell/materials/bsdf.h"
 #include "snell/scene/plan.h"
+#include "snell/shading/pixel_footprint.h"
 
 namespace snell {
 
@@ -54,9 +55,11 @@ class WhittedIntegrator {
 
     // Radiance arriving at `origin` from direction -dir (dir unit, pointing away). The
     // media around `origin` are found by mediaAt() (cached for the camera position).
-    Color radiance(const Vec3& origin, const Vec3& dir, TraceContext& context) const;
+    // `corners` are the pixel's corner rays, for textures filtered over the pixel footprint.
+    Color radiance(const Vec3& origin, const Vec3& dir, TraceContext& context,
+                   const PixelCorners& corners = {}) const;
     Color radiance(const Vec3& origin, const Vec3& dir, const MediumStack& media,
-                   TraceContext& context) const;
+                   TraceContext& context, const PixelCorners& corners = {}) const;
 
     // The dielectric objects containing p, outermost first: a probe ray from p counts the
     // faces it leaves without having entered them.
@@ -77,6 +80,7 @@ class WhittedIntegrator {
         int fromPrimitive = -1;  // primitive it leaves
         Vec3 fromPoint{0.0};     // exact point it leaves
         double offset = 0.0;     // how far spawnOrigin moved it
+        PixelCorners corners;    // the pixel's corner rays along this path (footprints)
     };
     // One crossing of a dielectric interface: the indices on both sides and the media beyond.
     struct Interface {
@@ -87,15 +91,15 @@ class WhittedIntegrator {
         double featureSize = 0.0;
         Color transmittance{1.0};  // product over the faces crossed
     };
-    Ray spawn(const SurfaceHit& hit, const Vec3& point, const Vec3& sideNormal,
-              const Vec3& dir) const;
+    Ray spawn(const SurfaceHit& hit, const Vec3& point, const Vec3& sideNormal, const Vec3& dir,
+              const PixelCorners& corners) const;
     template <typename Probe>
     Color trace(const Ray& ray, RayKind kind, int depth, const Color& throughput,
                 const MediumStack& media, TraceContext& context, Probe& probe) const;
     template <typename Probe>
-    Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point, int depth,
-                     const Color& throughput, const MediumStack& media, TraceContext& context,
-                     Probe& probe) const;
+    Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
+                     const CornerHits& cornerHits, int depth, const Color& throughput,
+                     const MediumStack& media, TraceContext& context, Probe& probe) const;
     template <typename Probe>
     Color transmission(const Vec3& origin, const Vec3& dir, double distance, TraceContext& context,
                        Probe& probe) const;

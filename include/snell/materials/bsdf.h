@@ -12,12 +12,14 @@
 // Kd (L.N) + Ks (R.V)^n, which is not a radiometric BSDF; docs/design.md says so.
 #include <optional>
 #include <variant>
+#include <vector>
 
 #include "snell/materials/material.h"
 #include "snell/materials/reflection_model.h"
 #include "snell/materials/rough_dielectric.h"
 #include "snell/sampling/rng.h"
 #include "snell/shading/shading_point.h"
+#include "snell/textures/texture_spec.h"
 
 namespace snell {
 
@@ -64,6 +66,7 @@ struct ShadingContext {
     ReflectionModel model = ReflectionModel::Lecture;
     double outsideIor = 1.0;  // Scene::outsideIor
     BsdfScope scope = BsdfScope::Full;
+    const std::vector<TextureSpec>* textures = nullptr;  // Scene::textures, decoded
 };
 
 // The BSDF of `material` at `point`. Rough glass becomes smooth glass where the microfacet
@@ -73,7 +76,12 @@ Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
                   const ShadingContext& context);
 
 // Radiance emitted by the surface toward the viewer, W/(sr m^2).
-Color emittedRadiance(const Material& material, const ShadingPoint& point);
+Color emittedRadiance(const Material& material, const ShadingPoint& point,
+                      const ShadingContext& context);
+
+// The value of a colour-valued key at the point: its constant times its texture, if any.
+Color materialColor(const Material& material, ColorSlot slot, const Color& constant,
+                    const ShadingPoint& point, const ShadingContext& context);
 
 // Ka, the reflectance of ambient light (the local model only; 0 for the other types).
 Color ambientReflectance(const Bsdf& bsdf);
@@ -95,11 +103,9 @@ Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Ve
 // f(wo, wi) |cos theta_i| without the delta lobes; 0 where the shading frame and the
 // geometric normal disagree about wi's side. The local model is evaluated inline: it is
 // the hot path of every renderer.
-inline Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
-                      const Vec3& wi) {
+inline Color evalBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, const Vec3& wi) {
     if (const auto* phong = std::get_if<PhongBsdf>(&bsdf))
-        return reflectDirect(phong->model, phong->local, point.shadingNormal(), wo, wi,
-                             Color(1.0));
+        return reflectDirect(phong->model, phong->local, point.shadingNormal(), wo, wi, Color(1.0));
     if (std::holds_alternative<SmoothDielectricBsdf>(bsdf)) return Color(0.0);
     return evalTransmittingBsdf(bsdf, point, wo, wi);
 }

@@ -7,6 +7,7 @@
 // they are only what a renderer without rays (the rasterizer) draws in place of the
 // refraction, and they default to zero: glass has no diffuse term of its own.
 // materials/bsdf.h turns a material at a surface point into the BSDF every renderer uses.
+#include <array>
 #include <string>
 #include <variant>
 
@@ -59,11 +60,26 @@ using MaterialKind =
 enum class MaterialType { Opaque, Glass, RoughGlass, DiffuseTransmission };
 inline constexpr int kMaterialTypes = 4;
 
+// The colour-valued keys a texture can multiply (textures/texture_spec.h): the value used
+// at a point is the constant here times the texture there. Transmittance is glass's tint
+// or milk glass's transmitted fraction; reflectance milk glass's reflected fraction.
+enum class ColorSlot { Ka, Kd, Kr, Emission, Transmittance, Reflectance };
+inline constexpr int kColorSlots = 6;
+
 struct Material {
     std::string name;
     MaterialKind kind = OpaqueMaterial{};
     LocalTerms local;
     Color emission{0.0};  // emitted radiance, W/(sr m^2) per channel
+    // Per ColorSlot: the index into Scene::textures of the texture multiplying it, or -1.
+    std::array<int, kColorSlots> textures{-1, -1, -1, -1, -1, -1};
+
+    int texture(ColorSlot slot) const { return textures[static_cast<std::size_t>(slot)]; }
+    bool textured() const {
+        for (int t : textures)
+            if (t >= 0) return true;
+        return false;
+    }
 
     MaterialType type() const { return static_cast<MaterialType>(kind.index()); }
     template <typename T>

@@ -32,6 +32,7 @@ struct Plan {
     bool emission = false;          // some material emits
     bool monteCarlo = false;        // some material in use is stochastic (rough glass, milk glass)
     bool surfaceFrames = false;     // some material reads uv and its derivatives (textures)
+    bool footprints = false;        // some texture filter needs the pixel's uv footprint
     int lightsByType[kLightTypes] = {};  // indexed by LightType
     std::vector<Stage> stages;           // the above, with reasons, in pipeline order
 };
@@ -40,6 +41,8 @@ Plan makePlan(const Scene& scene);
 
 // Whether a material in use reads the surface parameterisation (ShadingPoint::uv, dpdu, ...).
 bool materialsReadSurfaceFrames(const Scene& scene);
+// Whether a texture in use has a filter that reads the pixel footprint (not point or bilinear).
+bool texturesNeedFootprints(const Scene& scene);
 
 // What `renderer` draws differently from the full light transport of this scene (materials
 // it approximates, effects it leaves out), one sentence each; empty when nothing differs.

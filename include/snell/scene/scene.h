@@ -7,12 +7,14 @@
 // files use degrees); colours are linear Rec.709 RGB. docs/scene-format.md lists
 // every key of the file format with its default and unit.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "snell/core/math.h"
 #include "snell/lights/light.h"
 #include "snell/materials/material.h"
+#include "snell/textures/texture_spec.h"
 
 namespace snell {
 
@@ -74,16 +76,27 @@ struct TraceLimits {
     double minContribution = 1e-4;  // stop a branch whose throughput falls below this
 };
 
+// An equirectangular (lat-long) map of the radiance arriving from every direction: in map
+// space, direction d has u = 0.5 + atan2(d.x, -d.z) / (2 pi) and v = 1 - acos(d.y) / pi (the
+// image centre is -z, the top row +y); shading/environment.h.
+struct EnvironmentMap {
+    int texture = -1;        // index into Scene::textures
+    double intensity = 1.0;  // scale of the map's values, radiance W/(sr m^2) per unit
+    Mat3 worldFromMap{1.0};  // rotation (the scene's "rotate", degrees X then Y then Z)
+};
+
 struct Scene {
     std::string source;  // file name, or "<default>"
     Camera camera;
     ReflectionModel model = ReflectionModel::Lecture;
-    Color background{0.0};    // radiance of rays that escape, RGB
-    double outsideIor = 1.0;  // index of the medium around every object
+    Color background{0.0};  // radiance of rays that escape, RGB (unless an environment)
+    std::optional<EnvironmentMap> environment;  // replaces the background
+    double outsideIor = 1.0;                    // index of the medium around every object
     TraceLimits limits;
     std::vector<Material> materials;
     std::vector<Object> objects;
     std::vector<Light> lights;
+    std::vector<TextureSpec> textures;  // referenced by materials (ColorSlot) and the environment
 };
 
 // An axis-aligned box in world space, metres.

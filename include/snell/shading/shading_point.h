@@ -10,6 +10,8 @@
 // viewer (wo) is on the side ng points to. uv follows the shape's parameterisation
 // (surfaceFrame below); dpdu, dpdv are the derivatives of the position with respect to
 // it, dndu, dndv those of the shading normal.
+#include <array>
+
 #include "snell/accel/refine.h"
 #include "snell/textures/footprint.h"
 
@@ -63,6 +65,22 @@ inline ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, 
         computeSurfaceFrame(scene.objects[static_cast<std::size_t>(hit.object)], hit, s);
     return s;
 }
+
+// One triangle of a mesh as the surface frame needs it.
+struct TriangleAttributes {
+    std::array<Vec3, 3> positions{};
+    std::array<Vec2, 3> uvs{};  // unused when !hasUvs: uv is then the barycentrics (b1, b2)
+    std::array<Vec3, 3> normals{};
+    bool hasUvs = false, hasNormals = false;
+};
+
+// The barycentrics (b1, b2) of p (on or near the triangle's plane), in double.
+Vec2 triangleBarycentric(const std::array<Vec3, 3>& positions, const Vec3& p);
+
+// uv, dpdu, dpdv, dndu, dndv at barycentrics (b1, b2) of a triangle with normal ng: the
+// tracer's mesh hits and the rasterizer's fragments both use this.
+void triangleSurfaceFrame(const TriangleAttributes& triangle, const Vec2& barycentric,
+                          const Vec3& ng, ShadingPoint& point);
 
 // uv, dpdu, dpdv, dndu, dndv of `point` on `object` (point.p, primitive and, for meshes,
 // the barycentrics in `hit`). Spheres: u = phi / 2 pi with phi = atan2(-z, x) around +y,

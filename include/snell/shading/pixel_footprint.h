@@ -1,0 +1,58 @@
+#pragma once
+// The pixel footprint a texture filter integrates over (docs/textures.md): the four rays
+// through a pixel's corners, carried along a path through ideal mirrors and refractions,
+// and their hits mapped to the surface's uv.
+//
+// At each surface the corner rays are intersected exactly with the tangent plane at the
+// shading point; reflected or refracted there about the shading normal extrapolated to the
+// corner (ns + dndu du + dndv dv); and their hits mapped to uv through dpdu, dpdv. This is
+// Igehy's ray differentials (1999) with the four corners kept as rays instead of two
+// linearised differentials: exact on planes (a flat mirror, a thick glass plate, a
+// textured floor: the same footprint as the rasterizer's, which maps the pixel corners
+// through the triangle's plane), first-order on curved surfaces.
+#include <array>
+
+#include "snell/shading/shading_point.h"
+
+namespace snell {
+
+struct PixelCorners {
+    std::array<Vec3, 4> origins{};
+    std::array<Vec3, 4> directions{};  // need not be unit
+    bool valid = false;
+};
+
+// The corners of pixel (x, y) of a pinhole at `eye`, `directionAt(fx, fy)` giving the ray
+// direction through film point (fx, fy): (x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1).
+template <typename DirectionAt>
+PixelCorners pixelCorners(const Vec3& eye, int x, int y, DirectionAt&& directionAt) {
+    PixelCorners c;
+    const double fx[4] = {0.0, 1.0, 1.0, 0.0}, fy[4] = {0.0, 0.0, 1.0, 1.0};
+    for (int k = 0; k < 4; ++k) {
+        c.origins[static_cast<std::size_t>(k)] = eye;
+        c.directions[static_cast<std::size_t>(k)] = directionAt(x + fx[k], y + fy[k]);
+    }
+    c.valid = true;
+    return c;
+}
+
+// The corner rays' hits on the tangent plane of `point` (invalid where a corner ray misses
+// it: parallel, or behind its origin).
+struct CornerHits {
+    std::array<Vec3, 4> points{};
+    bool valid = false;
+};
+CornerHits hitTangentPlane(const PixelCorners& corners, const ShadingPoint& point);
+
+// The uv footprint of those hits (needs point.hasSurfaceFrame).
+UvFootprint uvFootprint(const CornerHits& hits, const ShadingPoint& point);
+
+// The corner rays after an ideal mirror reflection / a refraction with relative index eta
+// (n_t / n_i) at `point`, leaving from the tangent-plane hits; invalid on total internal
+// reflection of a corner.
+PixelCorners reflectCorners(const PixelCorners& corners, const CornerHits& hits,
+                            const ShadingPoint& point);
+PixelCorners refractCorners(const PixelCorners& corners, const CornerHits& hits,
+                            const ShadingPoint& point, double eta);
+
+}  // namespace snell

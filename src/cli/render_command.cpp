@@ -36,6 +36,7 @@ struct RenderArgs {
     double timeLimit = 0.0, targetError = 0.0;
     bool adaptive = false;
     std::string sampleRange, log, reference;
+    std::string textureFilter;  // --texture-filter: empty keeps each texture's own
 };
 
 // Set by SIGINT: the progressive render stops after its current pass and writes its image.
@@ -181,6 +182,7 @@ int runRender(const RenderArgs& args) {
     if (args.width > 0) scene.camera.width = args.width;
     if (args.height > 0) scene.camera.height = args.height;
     if (args.spp > 0) scene.camera.samplesPerPixel = args.spp;
+    applyTextureFilter(scene, args.textureFilter);
     checkWritableImagePath(args.output);  // fail before rendering, not after
     if (args.mode == "raster") return runRasterRender(args, scene);  // no plan stages, no BVH
 
@@ -246,6 +248,7 @@ Command addRenderCommand(CLI::App& app) {
             ->check(CLI::IsMember({"whitted", "raster", "mc"}))
             ->capture_default_str();
     addRasterOptions(sub, args->raster);
+    addTextureFilterOption(sub, args->textureFilter);
     sub->add_option("--time-limit", args->timeLimit, "mc: stop after this many seconds")
         ->check(CLI::PositiveNumber);
     sub->add_option(

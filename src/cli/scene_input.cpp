@@ -1,9 +1,12 @@
 #include "scene_input.h"
 
+#include <algorithm>
 #include <iostream>
 
+#include "snell/core/error.h"
 #include "snell/scene/gltf_loader.h"
 #include "snell/scene/scene_loader.h"
+#include "snell/scene/scene_textures.h"
 
 namespace snell::cli {
 
@@ -40,6 +43,30 @@ void addSizeOptions(CLI::App* command, int& width, int& height, const std::strin
 void addThreadsOption(CLI::App* command, int& threads) {
     command->add_option("--threads", threads, "Worker threads (0: all cores)")
         ->check(CLI::Range(0, 1024));
+}
+
+void addTextureFilterOption(CLI::App* command, std::string& filter) {
+    command
+        ->add_option("--texture-filter", filter,
+                     "Filter of every texture (overrides the scene): point, bilinear, footprint "
+                     "(the lecture's pixel-area filter), trilinear or ewa")
+        ->check(CLI::IsMember({"point", "bilinear", "footprint", "trilinear", "ewa"}));
+}
+
+TextureFilter textureFilterNamed(const std::string& name) {
+    for (TextureFilter f : {TextureFilter::Point, TextureFilter::Bilinear, TextureFilter::Footprint,
+                            TextureFilter::Trilinear, TextureFilter::Ewa})
+        if (name == toString(f)) return f;
+    throw UserError("unknown texture filter \"" + name + "\"");
+}
+
+void applyTextureFilter(Scene& scene, const std::string& filter) {
+    if (filter.empty()) return;
+    const std::vector<bool> used = texturesInUse(scene);
+    if (std::find(used.begin(), used.end(), true) == used.end())
+        std::cerr << "snell: warning: --texture-filter " << filter
+                  << " has no effect: no texture is in use in " << scene.source << "\n";
+    overrideTextureFilter(scene, textureFilterNamed(filter));
 }
 
 }  // namespace snell::cli

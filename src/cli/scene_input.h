@@ -19,5 +19,12 @@ void addSizeOptions(CLI::App* command, int& width, int& height, const std::strin
                     bool showDefaults);
 // --threads (0: all cores).
 void addThreadsOption(CLI::App* command, int& threads);
+// --texture-filter point|bilinear|footprint|trilinear|ewa (empty: each texture's own).
+void addTextureFilterOption(CLI::App* command, std::string& filter);
+// Applies --texture-filter to every texture of the scene; warns when no texture is in use
+// (the option then has no effect).
+void applyTextureFilter(Scene& scene, const std::string& filter);
+// The filter named `name` (one of the five).
+TextureFilter textureFilterNamed(const std::string& name);
 
 }  // namespace snell::cli

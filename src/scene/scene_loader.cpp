@@ -292,6 +292,20 @@ Mesh readMeshData(ObjectReader& r) {
             mesh.normals.push_back(glm::normalize(n));
         }
     }
+    if (r.has("uvs")) {
+        const json& uvs = r.raw("uvs");
+        if (!uvs.is_array() || uvs.size() != positions.size())
+            r.failAt("uvs",
+                     "expected one [u, v] per position (" + std::to_string(positions.size()) + ")");
+        for (std::size_t i = 0; i < uvs.size(); ++i) {
+            const json& uv = uvs[i];
+            if (!uv.is_array() || uv.size() != 2 || !uv[0].is_number() || !uv[1].is_number() ||
+                !std::isfinite(uv[0].get<double>()) || !std::isfinite(uv[1].get<double>()))
+                r.context().fail(r.pathOf("uvs") + "[" + std::to_string(i) + "]",
+                                 "expected a texture coordinate [u, v], got " + describe(uv));
+            mesh.uvs.push_back({uv[0].get<double>(), uv[1].get<double>()});
+        }
+    }
     if (r.has("indices")) {
         const json& indices = r.raw("indices");
         if (!indices.is_array() || indices.empty() || indices.size() % 3 != 0)

@@ -19,7 +19,8 @@ Command addBenchCommand(CLI::App& app);
 Command addMergeCommand(CLI::App& app);  // merge_command.cpp: snell merge PART.exr... -o OUT.exr
 Command addCompareShadingCommand(CLI::App& app);
 Command addRasterBenchCommand(CLI::App& app);
-Command addValidateCommand(CLI::App& app);  // validate_command.cpp: snell validate refraction
+Command addCompareFiltersCommand(CLI::App& app);  // compare_filters_command.cpp
+Command addValidateCommand(CLI::App& app);        // validate_command.cpp: snell validate refraction
 
 // The rasterizer's options (--shading, --interp, --sphere-resolution, --normals,
 // --crease-angle, --no-shadows, --shadow-map-size, --near, --no-cull) on a subcommand.

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     add(snell::cli::addMergeCommand);
     add(snell::cli::addCompareShadingCommand);
     add(snell::cli::addRasterBenchCommand);
+    add(snell::cli::addCompareFiltersCommand);
     add(snell::cli::addValidateCommand);
     try {
         app.parse(argc, argv);

@@ -8,8 +8,10 @@
 // covers u in [i/W, (i+1)/W) and v in (1 - (r+1)/H, 1 - r/H], its centre at
 // ((i + 0.5)/W, 1 - (r + 0.5)/H). Bilinear interpolation is between texel centres. Outside
 // [0, 1)^2 the wrap mode maps coordinates back (repeat, clamp to the edge texels, or mirror
-// every other period). Texel values are linear RGB (and alpha, 1 when the file has none).
+// every other period). Texel values are linear RGB (and alpha, 1 when the file has none),
+// colour not premultiplied by alpha unless the file stores it so (EXR).
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,11 +19,16 @@
 
 namespace snell {
 
+namespace texture_detail {
+class AreaTables;  // the prefix sums of the exact area filter (src/textures/area_filter.h)
+}
+
 enum class TextureFilter {
     Point,      // the one texel containing the lookup point (the lecture's "texel copied")
     Bilinear,   // the lecture's two blends in x then one in y, between texel centres
     Footprint,  // the lecture's area filter: texels weighted by their area inside the
-                // pixel's quadrilateral, exactly (by clipping), divided by its area
+                // pixel's quadrilateral, exactly, divided by its area (what clipping gives,
+                // computed by Green's theorem over prefix sums: docs/textures.md)
     Trilinear,  // mip-mapped: bilinear in the two levels around the footprint's size
     Ewa,        // elliptically weighted average over the mip pyramid (Heckbert 1989; pbrt-v4)
 };
@@ -69,15 +76,22 @@ class ImageTexture {
     int width() const;
     int height() const;
     TextureWrap wrap() const { return wrap_; }
+    // A 1 x 1 image is its own pyramid: true for it either way.
     bool hasMipmaps() const;
-    std::size_t bytes() const;  // texels of every level held
+    std::size_t bytes() const;  // texels of every level held, and the area filter's tables
 
   private:
+    Vec4 filtered(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
+
     TextureWrap wrap_;
-    std::size_t index_ = 0;  // INTERIM (texture_interim.cpp)
+    std::vector<TexelImage> levels_;  // level 0 = the image; the mip pyramid after it
+    // Immutable once built, so copies of the texture share it.
+    std::shared_ptr<const texture_detail::AreaTables> areaTables_;
 };
 
 const char* toString(TextureFilter);
 const char* toString(TextureWrap);
+// "ImageTexture 512x256 repeat, mip-mapped, 3.1 MB": for logs and failing tests.
+std::string toString(const ImageTexture& texture);
 
 }  // namespace snell

@@ -1,0 +1,83 @@
+#pragma once
+// Image textures and their filters: the lecture's point sampling, bilinear filtering and
+// pixel-footprint (area) filter, plus mip-mapped trilinear and EWA filtering for
+// comparison (docs/textures.md).
+//
+// Conventions (written once, here): texture space is (u, v) with v pointing up. Texel
+// row 0 of an image file is at the top (v = 1): texel (column i, row r) of a W x H image
+// covers u in [i/W, (i+1)/W) and v in (1 - (r+1)/H, 1 - r/H], its centre at
+// ((i + 0.5)/W, 1 - (r + 0.5)/H). Bilinear interpolation is between texel centres. Outside
+// [0, 1)^2 the wrap mode maps coordinates back (repeat, clamp to the edge texels, or mirror
+// every other period). Texel values are linear RGB (and alpha, 1 when the file has none).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "snell/textures/footprint.h"
+
+namespace snell {
+
+enum class TextureFilter {
+    Point,      // the one texel containing the lookup point (the lecture's "texel copied")
+    Bilinear,   // the lecture's two blends in x then one in y, between texel centres
+    Footprint,  // the lecture's area filter: texels weighted by their area inside the
+                // pixel's quadrilateral, exactly (by clipping), divided by its area
+    Trilinear,  // mip-mapped: bilinear in the two levels around the footprint's size
+    Ewa,        // elliptically weighted average over the mip pyramid (Heckbert 1989; pbrt-v4)
+};
+
+enum class TextureWrap { Repeat, Clamp, Mirror };
+
+enum class TextureColorspace {
+    Srgb,    // 8- and 16-bit files: decoded from sRGB to linear
+    Linear,  // float files (EXR, HDR): taken as they are
+};
+
+// Decoded texels, linear, row 0 at the top (v = 1).
+struct TexelImage {
+    int width = 0, height = 0;
+    std::vector<float> rgba;  // 4 floats per texel, row-major from the top row
+
+    Color color(int column, int row) const {
+        const float* t = &rgba[4 * (static_cast<std::size_t>(row) * width + column)];
+        return {t[0], t[1], t[2]};
+    }
+    float alpha(int column, int row) const {
+        return rgba[4 * (static_cast<std::size_t>(row) * width + column) + 3];
+    }
+};
+
+// Reads an image file through OpenImageIO (PNG, JPEG, EXR, HDR, TIFF); `colorspace` says how
+// to decode it (textureColorspaceFor gives the default). Throws UserError naming the file.
+TexelImage loadTexelImage(const std::string& path, TextureColorspace colorspace);
+// srgb for 8- and 16-bit integer files, linear for float files.
+TextureColorspace textureColorspaceFor(const std::string& path);
+
+class ImageTexture {
+  public:
+    // `mipmaps`: build the pyramid that Trilinear and Ewa need (the plan asks only when a
+    // material uses one of them).
+    ImageTexture(TexelImage image, TextureWrap wrap, bool mipmaps);
+
+    // The filtered value at `uv` (texture space); `footprint` corners are in the same
+    // space. Without a valid footprint every filter but Point and Bilinear falls back to
+    // Bilinear. Trilinear and Ewa need the pyramid (a CHECK otherwise).
+    Color lookup(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
+    // The same for the alpha channel (decal opacity).
+    double lookupAlpha(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
+
+    int width() const;
+    int height() const;
+    TextureWrap wrap() const { return wrap_; }
+    bool hasMipmaps() const;
+    std::size_t bytes() const;  // texels of every level held
+
+  private:
+    TextureWrap wrap_;
+    // ... levels (level 0 = the image), defined by the implementation
+};
+
+const char* toString(TextureFilter);
+const char* toString(TextureWrap);
+
+}  // namespace snell

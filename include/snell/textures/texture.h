@@ -8,14 +8,20 @@
 // covers u in [i/W, (i+1)/W) and v in (1 - (r+1)/H, 1 - r/H], its centre at
 // ((i + 0.5)/W, 1 - (r + 0.5)/H). Bilinear interpolation is between texel centres. Outside
 // [0, 1)^2 the wrap mode maps coordinates back (repeat, clamp to the edge texels, or mirror
-// every other period). Texel values are linear RGB (and alpha, 1 when the file has none).
+// every other period). Texel values are linear RGB (and alpha, 1 when the file has none),
+// colour not premultiplied by alpha unless the file stores it so (EXR).
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "snell/textures/footprint.h"
 
 namespace snell {
+
+namespace texture_detail {
+class AreaTables;  // the prefix sums of the exact area filter (src/textures/area_filter.h)
+}
 
 enum class TextureFilter {
     Point,      // the one texel containing the lookup point (the lecture's "texel copied")
@@ -73,11 +79,17 @@ class ImageTexture {
     std::size_t bytes() const;  // texels of every level held
 
   private:
+    Vec4 filtered(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
+
     TextureWrap wrap_;
-    // ... levels (level 0 = the image), defined by the implementation
+    std::vector<TexelImage> levels_;  // level 0 = the image; the mip pyramid after it
+    // Immutable once built, so copies of the texture share it.
+    std::shared_ptr<const texture_detail::AreaTables> areaTables_;
 };
 
 const char* toString(TextureFilter);
 const char* toString(TextureWrap);
+// "ImageTexture 512x256 repeat, mip-mapped, 3.1 MB": for logs and failing tests.
+std::string toString(const ImageTexture& texture);
 
 }  // namespace snell

@@ -89,7 +89,7 @@ class StripLine {
             case TextureWrap::Repeat: {
                 // Whole periods before x contribute m G_L each to G; to H, period m adds
                 // ∫ (m G_L + G_local) = m L G_L + H_L.
-                const double periods = std::floor(x / n);
+                const double periods = x >= 0.0 && x < n ? 0.0 : std::floor(x / n);
                 const double xl = std::clamp(x - periods * n, 0.0, n);
                 local(xl, g, h, withH);
                 if (withH)
@@ -101,12 +101,12 @@ class StripLine {
             case TextureWrap::Mirror: {
                 // Period 2L: the strip, then the strip reversed. One period adds 2 G_L to G
                 // and 2 L G_L to H (by symmetry); over m periods H gains 2 L G_L m^2.
-                const double periods = std::floor(x / (2.0 * n));
+                const double periods = x >= 0.0 && x < 2.0 * n ? 0.0 : std::floor(x / (2.0 * n));
                 const double xm = std::clamp(x - periods * 2.0 * n, 0.0, 2.0 * n);
                 if (xm <= n) {
                     local(xm, g, h, withH);
                 } else {
-                    Vec4 gr, hr;
+                    Vec4 gr(0.0), hr(0.0);
                     local(2.0 * n - xm, gr, hr, withH);
                     g = 2.0 * gTotal_ - gr;
                     if (withH) h = 2.0 * (xm - n) * gTotal_ + hr;
@@ -124,20 +124,37 @@ class StripLine {
         return {t[0], t[1], t[2], t[3]};
     }
 
-    // G and H at the integer k in [0, L]: the stored block prefix plus the texels after it.
-    void atInteger(int k, Vec4& g, Vec4& h) const {
+    // G and H at the integer k in [0, L]: the stored prefix of the nearer block boundary,
+    // plus or minus the texels in between (at most kBlock / 2 of them).
+    void atInteger(int k, Vec4& g, Vec4& h, bool withH) const {
         if (k >= length_) {
             g = gTotal_;
             h = hTotal_;
             return;
         }
-        const int block = k / AreaTables::kBlock;
-        g = strips_.g[first_ + block];
-        h = strips_.h[first_ + block];
-        for (int i = block * AreaTables::kBlock; i < k; ++i) {
+        const int block = AreaTables::kBlock;
+        const int below = k / block;
+        const int above = std::min((below + 1) * block, length_);
+        if (k - below * block <= above - k) {
+            // Forward from the boundary below: H(i + 1) = H(i) + G(i) + f_i / 2.
+            g = strips_.g[first_ + below];
+            if (withH) h = strips_.h[first_ + below];
+            for (int i = below * block; i < k; ++i) {
+                const Vec4 f = texel(i);
+                if (withH) h += g + 0.5 * f;
+                g += f;
+            }
+            return;
+        }
+        // Backward from the boundary above (or the strip's end): G(i) = G(i + 1) - f_i,
+        // H(i) = H(i + 1) - G(i) - f_i / 2.
+        const std::size_t entry = above == length_ ? strips_.entries - 1 : below + 1;
+        g = strips_.g[first_ + entry];
+        if (withH) h = strips_.h[first_ + entry];
+        for (int i = above - 1; i >= k; --i) {
             const Vec4 f = texel(i);
-            h += g + 0.5 * f;
-            g += f;
+            g -= f;
+            if (withH) h -= g + 0.5 * f;
         }
     }
 
@@ -145,8 +162,8 @@ class StripLine {
     void local(double x, Vec4& g, Vec4& h, bool withH) const {
         const int k = std::min(static_cast<int>(x), length_ - 1);
         const double t = x - k;
-        Vec4 gk, hk;
-        atInteger(k, gk, hk);
+        Vec4 gk(0.0), hk(0.0);
+        atInteger(k, gk, hk, withH);
         const Vec4 f = texel(k);
         g = gk + t * f;
         if (withH) h = hk + t * gk + 0.5 * t * t * f;
@@ -218,7 +235,7 @@ class LineIntegral {
             for (std::int64_t i = k; i < aRef_; ++i) g -= line.cellValue(i);
             return g;
         }
-        Vec4 g, unused;
+        Vec4 g(0.0), unused(0.0);
         line.evaluate(static_cast<double>(k), g, unused, false);
         return g;
     }
@@ -245,12 +262,12 @@ class LineIntegral {
             return sum / (high - low);
         }
         // Many cells: (H(high) - H(low)) / (high - low), with high - low > 1.
-        Vec4 gLow, hLow, gHigh, hHigh;
+        Vec4 gLow(0.0), hLow(0.0), gHigh(0.0), hHigh(0.0);
         line.evaluate(low, gLow, hLow, true);
         line.evaluate(high, gHigh, hHigh, true);
         const Vec4 mean = (hHigh - hLow) / (high - low);
         if (!relative_) return mean;
-        Vec4 gRef, unused;
+        Vec4 gRef(0.0), unused(0.0);
         line.evaluate(static_cast<double>(aRef_), gRef, unused, false);
         return mean - gRef;
     }
@@ -308,11 +325,13 @@ std::optional<Vec4> AreaTables::average(const TexelImage& image, TextureWrap wra
     }
     const Vec2 extent = high - low;
     if (!(extent.x > 0.0 && extent.y > 0.0)) return std::nullopt;
-    // Walk the direction the quad spans fewer strips of: rows (strips across y) when it is
-    // wider than tall, columns otherwise. Coordinates become (along, across).
-    const bool byRows = extent.y <= extent.x;
+    // Walk the direction the quad spans fewer strips of, rows (strips across y) or columns;
+    // rows unless the quad is four times taller than wide, because the texels of a row are
+    // adjacent in memory and those of a column are a row apart (a cache line each).
+    // Coordinates become (along, across).
+    const bool byRows = extent.y <= 4.0 * extent.x;
     const Strips& strips = byRows ? rows_ : columns_;
-    if (std::min(extent.x, extent.y) > kMaxStrips) return std::nullopt;
+    if ((byRows ? extent.y : extent.x) > kMaxStrips) return std::nullopt;
 
     // Move the quad by whole periods of the wrap so that it starts in the first period: the
     // texture there is the same, and G and H stay small.

@@ -10,7 +10,7 @@
 // integrated in closed form, from prefix sums of the row (G) and of G (H = ∫ G dx). No
 // clipping and no loop over covered texels: the cost grows with the number of texel rows the
 // quad spans, and the same holds with rows and columns exchanged, so the integrator walks
-// whichever of the two the quad spans fewer of.
+// columns when the quad is much taller than wide.
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -27,8 +27,9 @@ class AreaTables {
     // The mean of `image` (the one these tables were built from) over the quad whose corners
     // are given, in order, in texel space (x = u W, y = (1 - v) H). A self-intersecting
     // (bow-tie) quad counts as the two triangles its outline encloses, each positively.
-    // nullopt when the quad has no area to speak of (the caller point-samples), or spans
-    // more than kMaxStrips texel strips both ways (it would take seconds).
+    // nullopt when the quad has no area to speak of (the caller point-samples), or would
+    // need more than kMaxStrips texel strips (it would take seconds; the caller
+    // point-samples too).
     std::optional<Vec4> average(const TexelImage& image, TextureWrap wrap,
                                 const std::array<Vec2, 4>& corners) const;
 

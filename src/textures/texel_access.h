@@ -16,6 +16,7 @@ namespace snell::texture_detail {
 // clamp: the edge cells extend outwards; mirror: period 2n, every other copy reflected
 // (cells n .. 2n-1 read n-1 .. 0).
 inline int wrapIndex(std::int64_t k, int n, TextureWrap wrap) {
+    if (k >= 0 && k < n) return static_cast<int>(k);  // inside: no division
     switch (wrap) {
         case TextureWrap::Repeat: {
             const std::int64_t m = k % n;

@@ -27,7 +27,8 @@ enum class TextureFilter {
     Point,      // the one texel containing the lookup point (the lecture's "texel copied")
     Bilinear,   // the lecture's two blends in x then one in y, between texel centres
     Footprint,  // the lecture's area filter: texels weighted by their area inside the
-                // pixel's quadrilateral, exactly (by clipping), divided by its area
+                // pixel's quadrilateral, exactly, divided by its area (what clipping gives,
+                // computed by Green's theorem over prefix sums: docs/textures.md)
     Trilinear,  // mip-mapped: bilinear in the two levels around the footprint's size
     Ewa,        // elliptically weighted average over the mip pyramid (Heckbert 1989; pbrt-v4)
 };
@@ -75,8 +76,9 @@ class ImageTexture {
     int width() const;
     int height() const;
     TextureWrap wrap() const { return wrap_; }
+    // A 1 x 1 image is its own pyramid: true for it either way.
     bool hasMipmaps() const;
-    std::size_t bytes() const;  // texels of every level held
+    std::size_t bytes() const;  // texels of every level held, and the area filter's tables
 
   private:
     Vec4 filtered(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;

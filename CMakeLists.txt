@@ -72,6 +72,7 @@ add_dependencies(snell_tests snell)
 # discovers one label's tests, so the patterns of stat, validate and cli must not overlap.
 set(SNELL_STAT_TESTS
     ChiSquareHarness.*
+    Distribution2DStat.*
     CosineHemisphere.*
     DiffuseTransmission.ChiSquareMatchesPdf
     DiffuseTransmission.SamplesMatchEvalAndFurnaceIsExact

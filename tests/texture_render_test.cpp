@@ -10,6 +10,7 @@
 #include "snell/core/error.h"
 #include "snell/image/image.h"
 #include "snell/raster/rasterizer.h"
+#include "snell/scene/scene_textures.h"
 #include "snell/textures/texture.h"
 #include "test_support.h"
 
@@ -131,6 +132,81 @@ TEST_F(TextureRender, FlatMirrorShowsWhatTheMirroredSurfaceShowsDirectly) {
     // A footprint that missed the mirror (falling back to bilinear) differs by far more.
     EXPECT_LT(worst, 3e-3);
     EXPECT_GT(mean / 1200.0, 0.1);  // the texture is seen, not the black background
+    // The control: the same view with the bilinear filter is far from the footprint one.
+    Scene bilinear = direct;
+    overrideTextureFilter(bilinear, TextureFilter::Bilinear);
+    const Image c = test::renderWhittedScene(bilinear, 2);
+    double control = 0.0;
+    for (int y = 0; y < 30; ++y)
+        for (int x = 0; x < 40; ++x)
+            control = std::max(control, maxComponent(glm::abs(c.at(x, y) - b.at(x, y))));
+    EXPECT_GT(control, 10.0 * worst);
+}
+
+// The lecture's area filter in both renderers on a tilted plane under perspective: each
+// pixel is the texture averaged uniformly over the quadrilateral its four corners map to,
+// computed here independently: the corner rays met with the plane in closed form, mapped to
+// the quad's uv, and the quadrilateral densely sampled with point lookups.
+TEST_F(TextureRender, FootprintIsTheAreaAverageOverThePixelQuadrilateralInBothRenderers) {
+    const std::string texture = writeTexture(dir_);
+    const Scene scene = parseScene(
+        R"({"camera": {"position": [0.3, 1.5, 3], "target": [0, 0, -1], "fov": 50, "width": 24, "height": 16},
+            "materials": {"tex": {"ka": 0, "kd": 0, "emission": {"texture": "image", "file": ")" +
+            texture + R"(", "uv_scale": [7, 7], "filter": "footprint"}}},
+            "objects": [{"type": "quad", "size": [10, 10], "material": "tex",
+                         "transform": {"rotate": [20, 15, 0]}}]})",
+        dir_ + "/tilted.json");
+    const Object& quad = scene.objects[0];
+    const TextureSpec& spec = scene.textures[0];
+    const PinholeCamera camera(scene.camera);
+    const Vec3 n = glm::normalize(glm::cross(quad.quad.edgeU, quad.quad.edgeV));
+    auto uvOf = [&](double fx, double fy) {  // the film point's ray on the plane, as quad uv
+        const Vec3 d = camera.rayDirection(fx, fy);
+        const double t = glm::dot(quad.quad.corner - camera.position, n) / glm::dot(d, n);
+        const Vec3 local = camera.position + t * d - quad.quad.corner;
+        return Vec2(glm::dot(local, quad.quad.edgeU) / glm::dot(quad.quad.edgeU, quad.quad.edgeU),
+                    glm::dot(local, quad.quad.edgeV) / glm::dot(quad.quad.edgeV, quad.quad.edgeV));
+    };
+    TextureSpec point = spec;
+    point.filter = TextureFilter::Point;
+    const Image traced = test::renderWhittedScene(scene, 2), rastered = renderRaster(scene);
+    double worstTraced = 0.0, worstRaster = 0.0;
+    int checked = 0;
+    for (int y = 0; y < 16; y += 3)
+        for (int x = 0; x < 24; x += 3) {
+            const Vec2 c[4] = {uvOf(x, y), uvOf(x + 1, y), uvOf(x + 1, y + 1), uvOf(x, y + 1)};
+            bool inside = true;  // the whole pixel on the quad (not its edge, not the sky)
+            for (const Vec2& corner : c)
+                inside &= corner.x > 0.0 && corner.x < 1.0 && corner.y > 0.0 && corner.y < 1.0;
+            if (!inside) continue;
+            // Uniform in the quadrilateral: bilinear patch samples weighted by its Jacobian.
+            const int m = 400;
+            Color sum(0.0);
+            double weight = 0.0;
+            for (int j = 0; j < m; ++j)
+                for (int i = 0; i < m; ++i) {
+                    const double s = (i + 0.5) / m, t = (j + 0.5) / m;
+                    const Vec2 p = (1 - s) * (1 - t) * c[0] + s * (1 - t) * c[1] + s * t * c[2] +
+                                   (1 - s) * t * c[3];
+                    const Vec2 ds = (1 - t) * (c[1] - c[0]) + t * (c[2] - c[3]);
+                    const Vec2 dt = (1 - s) * (c[3] - c[0]) + s * (c[2] - c[1]);
+                    const double jacobian = std::abs(ds.x * dt.y - ds.y * dt.x);
+                    sum += jacobian * lookupTexture(point, p, UvFootprint{});
+                    weight += jacobian;
+                }
+            const Color expected = sum / weight;
+            worstTraced = std::max(worstTraced, maxComponent(glm::abs(traced.at(x, y) - expected)));
+            worstRaster =
+                std::max(worstRaster, maxComponent(glm::abs(rastered.at(x, y) - expected)));
+            ++checked;
+        }
+    std::printf(
+        "footprint vs dense quadrilateral sampling: %d pixels, worst %.2g (tracer), %.2g "
+        "(rasterizer)\n",
+        checked, worstTraced, worstRaster);
+    EXPECT_GT(checked, 30);
+    EXPECT_LT(worstTraced, 1e-4) << "tracer";
+    EXPECT_LT(worstRaster, 1e-4) << "rasterizer";
 }
 
 TEST_F(TextureRender, EnvironmentIsReadInTheDirectionRaysLeave) {

@@ -213,3 +213,63 @@ TEST(PathTracer, WhittedDrawsRoughGlassAsSmoothGlass) {
 
 }  // namespace
 }  // namespace snell
+
+namespace snell {
+namespace {
+
+// A uniform environment map of radiance 1 (an 8x4 EXR), as a scene file's folder holds it.
+std::string constantEnvironment(const std::string& dir) {
+    Image map(8, 4);
+    for (int r = 0; r < 4; ++r)
+        for (int i = 0; i < 8; ++i) map.set(i, r, Color(1.0));
+    writeImage(dir + "/white.exr", map);
+    return dir + "/white.exr";
+}
+
+TEST(PathTracer, DiffuseSphereUnderAConstantEnvironmentReflectsKdTimesIt) {
+    // Lambert under uniform radiance L from every direction of the hemisphere:
+    // L_o = integral of kd/pi L cos = kd L (a convex sphere never sees itself). The light
+    // comes only from next-event estimation toward the sampled environment (opaque surfaces
+    // scatter no diffuse paths here), so this checks the map's sampling pdf as well.
+    const std::string dir = test::makeTempDir();
+    constantEnvironment(dir);
+    const Scene scene = parseScene(
+        R"({"camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fov": 40, "width": 16, "height": 16},
+            "reflection_model": "physical",
+            "environment": {"file": "white.exr"},
+            "materials": {"m": {"ka": 0, "kd": [0.5, 0.25, 0.8], "ks": 0}},
+            "objects": [{"type": "sphere", "radius": 1, "material": "m"}]})",
+        dir + "/furnace.json");
+    const ProgressiveResult r = renderMc(scene, 256);
+    const Image image = r.film.image();
+    Color sum(0.0);
+    int n = 0;
+    for (int y = 5; y < 11; ++y)  // pixels well inside the sphere's disc
+        for (int x = 5; x < 11; ++x, ++n) sum += image.at(x, y);
+    const Color mean = sum / static_cast<double>(n);
+    EXPECT_NEAR(mean.r, 0.5, 0.01);
+    EXPECT_NEAR(mean.g, 0.25, 0.005);
+    EXPECT_NEAR(mean.b, 0.8, 0.016);
+    EXPECT_EQ(image.at(0, 0), Color(1.0));  // the camera sees the map itself
+}
+
+TEST(PathTracer, MilkGlassUnderAConstantEnvironmentIsAWhiteFurnace) {
+    // transmittance + reflectance = 1: every direction scatters all its light, and MIS of the
+    // environment samples and the BSDF samples must sum to exactly the environment (1), up
+    // to noise.
+    const std::string dir = test::makeTempDir();
+    constantEnvironment(dir);
+    const Scene scene = parseScene(
+        R"({"camera": {"position": [0, 0, 4], "target": [0, 0, 0], "fov": 20, "width": 16, "height": 16},
+            "environment": {"file": "white.exr"},
+            "materials": {"m": {"type": "diffuse_transmission", "transmittance": 0.6, "reflectance": 0.4}},
+            "objects": [{"type": "sphere", "radius": 1, "material": "m"}]})",
+        dir + "/milk.json");
+    const Image image = renderMc(scene, 256).film.image();
+    double sum = 0.0;
+    for (float v : image.pixels) sum += v;
+    EXPECT_NEAR(sum / static_cast<double>(image.pixels.size()), 1.0, 0.01);
+}
+
+}  // namespace
+}  // namespace snell

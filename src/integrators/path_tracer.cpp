@@ -4,6 +4,7 @@
 
 #include "shadow_origin.h"
 #include "snell/accel/refine.h"
+#include "snell/sampling/distribution2d.h"
 #include "snell/scene/plan.h"
 #include "snell/shading/direct_light.h"
 #include "snell/shading/environment.h"
@@ -13,6 +14,27 @@ namespace snell {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Veach's power heuristic (beta = 2) for a sample of density `a` against density `b`.
+double powerHeuristic(double a, double b) {
+    const double a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0.0 ? a2 / (a2 + b2) : 0.0;
+}
+
+// The environment's luminance per texel, for its sampling distribution.
+std::shared_ptr<const LatLongDistribution> environmentDistribution(const Scene& scene) {
+    if (!scene.environment) return nullptr;
+    const TextureSpec& map = scene.textures[static_cast<std::size_t>(scene.environment->texture)];
+    const int w = map.texels->width(), h = map.texels->height();
+    std::vector<double> luminanceOf(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+    for (int r = 0; r < h; ++r)
+        for (int i = 0; i < w; ++i)
+            luminanceOf[static_cast<std::size_t>(r) * static_cast<std::size_t>(w) +
+                        static_cast<std::size_t>(i)] =
+                luminance(map.texels->lookup({(i + 0.5) / w, 1.0 - (r + 0.5) / h}, UvFootprint{},
+                                             TextureFilter::Point));
+    return std::make_shared<const LatLongDistribution>(luminanceOf, w, h);
+}
 
 }  // namespace
 
@@ -24,8 +46,37 @@ PathTracer::PathTracer(const Scene& scene, const Accel& accel, const PathOptions
       shading_{ReflectionModel::Physical, scene.outsideIor, BsdfScope::Full, &scene.textures},
       surfaceFrames_(materialsReadSurfaceFrames(scene)),
       footprints_(texturesNeedFootprints(scene)),
+      environment_(environmentDistribution(scene)),
       ambient_(ambientIntensity(scene.lights)),
       directLights_(directLights(scene.lights)) {}
+
+Color PathTracer::environmentLight(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
+                                   const ShadowOrigins& origins, SampleStream& stream,
+                                   PathContext& context) const {
+    const double u0 = stream.next(), u1 = stream.next();
+    const LatLongSample s = environment_->sample({u0, u1});
+    if (!(s.pdf > 0.0)) return Color(0.0);
+    LightContribution c;
+    c.sample.wi = scene_.environment->worldFromMap * s.direction;
+    c.sample.distance = kInfinity;
+    c.sample.delta = false;
+    c.sample.pdf = s.pdf;
+    const Vec3& wi = c.sample.wi;
+    // The side rule of shading/direct_light.h.
+    if (transmitsDiffusely(bsdf)) {
+        c.side =
+            (glm::dot(wi, point.ng) > 0.0) == point.front ? ShadowSide::Viewer : ShadowSide::Far;
+    } else if (glm::dot(wi, point.shadingNormal()) <= 0.0 ||
+               (!point.smooth && glm::dot(wi, point.sideNormal()) <= 0.0)) {
+        return Color(0.0);
+    }
+    const Color f = evalBsdf(bsdf, point, wo, wi);
+    if (!(maxComponent(f) > 0.0)) return Color(0.0);
+    context.counts.add(RayKind::Shadow);
+    if (accel_.occluded(origins(c), wi, kInfinity)) return Color(0.0);
+    const double weight = powerHeuristic(s.pdf, pdfBsdf(bsdf, point, wo, wi));
+    return f * escapedRadiance(scene_, wi) * (weight / s.pdf);
+}
 
 Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& stream,
                            PathContext& context, const PixelCorners& pixel) const {
@@ -38,11 +89,19 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
     // seen after it are filtered without one (docs/textures.md).
     PixelCorners corners = footprints_ ? pixel : PixelCorners{};
     RayKind kind = RayKind::Primary;
+    double scatterPdf = 0.0;  // solid-angle pdf of the last BSDF sample; 0 after a delta lobe
     for (int depth = 0;; ++depth) {
         context.counts.add(kind);
         const auto rayHit = accel_.intersect(o, d, kInfinity);
         if (!rayHit) {
-            L += beta * escapedRadiance(scene_, d, corners);
+            // After a non-delta lobe the environment was also sampled directly (MIS).
+            const double weight =
+                environment_ && scatterPdf > 0.0
+                    ? powerHeuristic(
+                          scatterPdf,
+                          environment_->pdf(glm::transpose(scene_.environment->worldFromMap) * d))
+                    : 1.0;
+            L += beta * (weight * escapedRadiance(scene_, d, corners));
             break;
         }
         const SurfaceHit hit = refineHit(scene_, o, d, *rayHit);
@@ -68,12 +127,15 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
                                            : Color(1.0);
                             },
                             ambientReflectance(bsdf) * ambient_);
+            if (environment_)
+                L += beta * environmentLight(point, bsdf, wo, origins, stream, context);
         }
 
         const BsdfScatter scatter = sampleBsdf(bsdf, point, wo, stream);
         if (scatter.status == ScatterStatus::Lost) ++context.lostSamples;
         if (scatter.status != ScatterStatus::Scattered) break;
         beta *= scatter.weight;
+        scatterPdf = scatter.delta ? 0.0 : scatter.pdf;
         if (scatter.transmission) etaScale *= scatter.etaRelative * scatter.etaRelative;
         if (!scatter.delta || !corners.valid)
             corners = PixelCorners{};

@@ -26,23 +26,31 @@
 //               visible-normal sample (Heitz 2018) chooses reflection or refraction.
 //   diffuse_transmission  NEE with f = reflectance/pi or transmittance/pi, then a
 //               cosine sample on the reflected or transmitted side.
-// Emissive surfaces are found only by the path (they are not sampled as lights), so
-// nothing is counted twice. Point/spot/distant lights are delta lights: found only by
-// NEE. Russian roulette by throughput (pbrt-v4 style, with the eta^2 factors taken out
-// so that paths inside dense glass are not killed for their radiance scaling) starts
-// after `rouletteDepth` bounces. The camera and lights are assumed to be in the outside
-// medium (Scene::outsideIor); nested media are not tracked here.
+// The environment map (Scene::environment) is a light: next-event estimation samples it
+// by its luminance (sampling/distribution2d.h) at every surface with a non-delta lobe, and
+// a path that escapes after sampling such a lobe adds it too, each weighted by Veach's
+// power heuristic against the other's pdf (MIS); after a delta lobe (or from the camera)
+// the escaped path alone sees it. Emissive surfaces are found only by the path (they are
+// not sampled as lights), so nothing is counted twice. Point/spot/distant lights are delta lights:
+// found only by NEE. Russian roulette by throughput (pbrt-v4 style, with the eta^2 factors taken
+// out so that paths inside dense glass are not killed for their radiance scaling) starts after
+// `rouletteDepth` bounces. The camera and lights are assumed to be in the outside medium
+// (Scene::outsideIor); nested media are not tracked here.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "snell/accel/accel.h"
 #include "snell/integrators/ray_counts.h"
 #include "snell/materials/bsdf.h"
+#include "snell/sampling/distribution2d.h"
 #include "snell/sampling/rng.h"
 #include "snell/scene/scene.h"
 #include "snell/shading/pixel_footprint.h"
 
 namespace snell {
+
+class ShadowOrigins;  // src/integrators/shadow_origin.h
 
 struct PathOptions {
     int maxDepth = 64;      // interface events (reflection, refraction) per path
@@ -69,12 +77,19 @@ class PathTracer {
     bool footprints() const { return footprints_; }
 
   private:
+    // Next-event estimation toward the environment map, MIS-weighted against the BSDF.
+    Color environmentLight(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
+                           const ShadowOrigins& origins, SampleStream& stream,
+                           PathContext& context) const;
+
     const Scene& scene_;
     const Accel& accel_;
     PathOptions options_;
     ShadingContext shading_;
     bool surfaceFrames_ = false;  // a material reads uv (materialsReadSurfaceFrames)
     bool footprints_ = false;     // a texture filter reads the footprint
+    // The environment map as a light: importance sampling by its luminance (null without one).
+    std::shared_ptr<const LatLongDistribution> environment_;
     Color ambient_;
     std::vector<const Light*> directLights_;
 };

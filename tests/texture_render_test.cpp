@@ -9,6 +9,7 @@
 
 #include "snell/core/error.h"
 #include "snell/image/image.h"
+#include "snell/materials/fresnel.h"
 #include "snell/raster/rasterizer.h"
 #include "snell/scene/scene_textures.h"
 #include "snell/textures/texture.h"
@@ -267,6 +268,66 @@ TEST_F(TextureRender, TexturesAreDecodedOnlyWhenInUseAndErrorsNameTheKey) {
         EXPECT_NE(std::string(e.what()).find("materials.m.kd.file"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("cannot open the texture file"), std::string::npos);
     }
+}
+
+}  // namespace
+}  // namespace snell
+
+namespace snell {
+namespace {
+
+// Snell's law in vector form (independent of the renderer's refract): the direction of a
+// unit ray d entering a medium of relative index eta through a plane of normal n (n against d).
+Vec3 refractThrough(const Vec3& d, const Vec3& n, double eta) {
+    const double cosI = -glm::dot(d, n);
+    const double sin2T = (1.0 - cosI * cosI) / (eta * eta);
+    return d / eta + (cosI / eta - std::sqrt(1.0 - sin2T)) * n;
+}
+
+TEST_F(TextureRender, ThickPlateShiftsTheFootprintByTheClosedFormOffset) {
+    // A floor seen through a horizontal glass plate: every corner ray refracts into the
+    // plate, crosses it and leaves parallel to itself, displaced. Traced here in closed form
+    // and met with the floor, the four corners give the footprint the tracer must filter
+    // over; the pixel is that footprint average times the Fresnel transmittance of the two
+    // faces, (1 - R)^2 (min_contribution cuts the internal reflections, R^2 T^2 = 1e-3).
+    const std::string texture = writeTexture(dir_);
+    const double ior = 1.5, top = 0.6, bottom = 0.2;  // the plate spans y in [0.2, 0.6]
+    const Scene scene = parseScene(
+        R"({"camera": {"position": [0.2, 2.0, 2.5], "target": [0, 0, 0], "fov": 30, "width": 20, "height": 16},
+            "min_contribution": 0.01,
+            "materials": {"glass": {"type": "glass", "ior": 1.5},
+                          "tex": {"ka": 0, "kd": 0, "emission": {"texture": "image", "file": ")" +
+            texture + R"(", "uv_scale": [40, 40], "filter": "footprint"}}},
+            "objects": [{"type": "box", "center": [0, 0.4, 0], "size": [20, 0.4, 20], "material": "glass"},
+                        {"type": "quad", "size": [20, 20], "material": "tex"}]})",
+        dir_ + "/plate.json");
+    const Image image = test::renderWhittedScene(scene, 2);
+    const PinholeCamera camera(scene.camera);
+    const TextureSpec& spec = scene.textures[0];
+    const Vec3 up(0.0, 1.0, 0.0);
+    // Where a camera ray through film point (fx, fy) meets the floor after the plate.
+    auto floorUv = [&](double fx, double fy) {
+        const Vec3 d = camera.rayDirection(fx, fy);
+        Vec3 p = camera.position + ((top - camera.position.y) / d.y) * d;  // top face
+        const Vec3 inside = refractThrough(d, up, ior);
+        p += ((bottom - top) / inside.y) * inside;  // across the plate
+        p += (-p.y / d.y) * d;                      // leaves parallel to d, to the floor
+        return Vec2((p.x + 10.0) / 20.0, (10.0 - p.z) / 20.0);  // the floor quad's uv
+    };
+    double worst = 0.0;
+    for (int y = 2; y < 16; y += 4)
+        for (int x = 2; x < 20; x += 4) {
+            UvFootprint f;
+            f.corners = {floorUv(x, y), floorUv(x + 1, y), floorUv(x + 1, y + 1),
+                         floorUv(x, y + 1)};
+            f.valid = true;
+            const Vec3 d = camera.rayDirection(x + 0.5, y + 0.5);
+            const double R = fresnelDielectric(-d.y, ior);
+            const Color expected =
+                (1.0 - R) * (1.0 - R) * lookupTexture(spec, floorUv(x + 0.5, y + 0.5), f);
+            worst = std::max(worst, maxComponent(glm::abs(image.at(x, y) - expected)));
+        }
+    EXPECT_LT(worst, 1e-6);
 }
 
 }  // namespace

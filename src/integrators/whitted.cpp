@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 #include "bench_probe.h"
 #include "shadow_origin.h"
@@ -111,7 +112,7 @@ Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, const Med
     Ray ray;
     ray.origin = origin;
     ray.dir = dir;
-    if (plan_.footprints) ray.corners = corners;
+    if (plan_.footprints && corners.valid) ray.corners = &corners;
     if (context.bench)
         return trace(ray, RayKind::Primary, 0, Color(1.0), media, context, *context.bench);
     NoProbe probe;
@@ -126,7 +127,7 @@ Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, doubl
 
 WhittedIntegrator::Ray WhittedIntegrator::spawn(const SurfaceHit& hit, const Vec3& point,
                                                 const Vec3& sideNormal, const Vec3& dir,
-                                                const PixelCorners& corners) const {
+                                                const PixelCorners* corners) const {
     Ray ray;
     ray.corners = corners;
     ray.origin = accel_.spawnOrigin(point, sideNormal, dir, hit.featureSize);
@@ -166,20 +167,26 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
     context.counts.add(kind);
     probe.record(ray.origin, ray.dir, kInfinity, false, kind);
     const auto rayHit = accel_.intersect(ray.origin, ray.dir, kInfinity);
-    if (!rayHit) return escapedRadiance(scene_, ray.dir, ray.corners);
+    if (!rayHit)
+        return scene_.environment
+                   ? escapedRadiance(scene_, ray.dir, ray.corners ? *ray.corners : PixelCorners{})
+                   : scene_.background;
 
     const SurfaceHit hit = refineHit(scene_, ray.origin, ray.dir, *rayHit);
     if (isSelfHit(ray, hit)) ++context.selfHits;
     const Material& material = scene_.materials[static_cast<std::size_t>(hit.material)];
     const Vec3 wo = -ray.dir;
     ShadingPoint point = makeShadingPoint(scene_, hit, wo, plan_.surfaceFrames || plan_.footprints);
-    const CornerHits cornerHits = hitTangentPlane(ray.corners, point);
-    point.footprint = uvFootprint(cornerHits, point);
+    std::optional<CornerHits> cornerHits;
+    if (ray.corners) {
+        cornerHits = hitTangentPlane(*ray.corners, point);
+        point.footprint = uvFootprint(*cornerHits, point);
+    }
     const Bsdf bsdf = evalMaterial(material, point, shading_);
     Color L = emittedRadiance(material, point, shading_);
     if (std::holds_alternative<SmoothDielectricBsdf>(bsdf))
-        return L +
-               dielectric(ray, hit, point, cornerHits, depth, throughput, media, context, probe);
+        return L + dielectric(ray, hit, point, cornerHits ? &*cornerHits : nullptr, depth,
+                              throughput, media, context, probe);
 
     // Ambient and every light that is not shadowed (shading/direct_light.h).
     const ShadowOrigins origins(accel_, point, options_.terminatorFix);
@@ -197,8 +204,10 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
     const Color mirrorThroughput = throughput * phong->kr;
     if (plan_.mirrorReflection && depth < scene_.limits.maxDepth &&
         maxComponent(mirrorThroughput) > scene_.limits.minContribution) {
+        std::optional<PixelCorners> mirrored;
+        if (cornerHits) mirrored = reflectCorners(*ray.corners, *cornerHits, point);
         L += phong->kr * trace(spawn(hit, hit.p, point.sideNormal(), mirrorDirection(point, wo),
-                                     reflectCorners(ray.corners, cornerHits, point)),
+                                     mirrored ? &*mirrored : nullptr),
                                RayKind::Reflection, depth + 1, mirrorThroughput, media, context,
                                probe);
     }
@@ -292,7 +301,7 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
 
 template <typename Probe>
 Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
-                                    const ShadingPoint& point, const CornerHits& cornerHits,
+                                    const ShadingPoint& point, const CornerHits* cornerHits,
                                     int depth, const Color& throughput, const MediumStack& media,
                                     TraceContext& context, Probe& probe) const {
     if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
@@ -316,8 +325,10 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     const double R = split.reflectance;
     const Color reflectedThroughput = throughput * R;
     if (maxComponent(reflectedThroughput) > scene_.limits.minContribution) {
+        std::optional<PixelCorners> reflected;
+        if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
         L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
-                             reflectCorners(ray.corners, cornerHits, point)),
+                             reflected ? &*reflected : nullptr),
                        RayKind::Reflection, depth + 1, reflectedThroughput, media, context, probe);
     }
     if (!split.transmitted) {
@@ -329,8 +340,10 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     const Color weight = face.transmittance * ((1.0 - R) / (eta * eta));
     const Color refractedThroughput = throughput * weight;
     if (maxComponent(refractedThroughput) > scene_.limits.minContribution) {
+        std::optional<PixelCorners> refracted;
+        if (cornerHits) refracted = refractCorners(*ray.corners, *cornerHits, point, eta);
         L += weight * trace(spawn(hit, face.farPoint, sideNormal, *split.transmitted,
-                                  refractCorners(ray.corners, cornerHits, point, eta)),
+                                  refracted ? &*refracted : nullptr),
                             RayKind::Refraction, depth + 1, refractedThroughput, face.beyond,
                             context, probe);
     }

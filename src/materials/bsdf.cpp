@@ -29,13 +29,12 @@ DiffuseTransmission normalisedLobes(const DiffuseTransmissionBsdf& b) {
 
 }  // namespace
 
-Color materialColor(const Material& material, ColorSlot slot, const Color& constant,
-                    const ShadingPoint& point, const ShadingContext& context) {
+Color textureColor(const Material& material, ColorSlot slot, const ShadingPoint& point,
+                   const ShadingContext& context) {
     const int t = material.texture(slot);
-    if (t < 0) return constant;
-    SNELL_CHECK(context.textures && point.hasSurfaceFrame);
-    return constant * lookupTexture((*context.textures)[static_cast<std::size_t>(t)], point.uv,
-                                    point.footprint);
+    SNELL_CHECK(t >= 0 && context.textures && point.hasSurfaceFrame);
+    return lookupTexture((*context.textures)[static_cast<std::size_t>(t)], point.uv,
+                         point.footprint);
 }
 
 Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
@@ -72,11 +71,6 @@ Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
                           },
                       },
                       material.kind);
-}
-
-Color emittedRadiance(const Material& material, const ShadingPoint& point,
-                      const ShadingContext& context) {
-    return materialColor(material, ColorSlot::Emission, material.emission, point, context);
 }
 
 Color ambientReflectance(const Bsdf& bsdf) {

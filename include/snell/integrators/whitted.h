@@ -80,7 +80,9 @@ class WhittedIntegrator {
         int fromPrimitive = -1;  // primitive it leaves
         Vec3 fromPoint{0.0};     // exact point it leaves
         double offset = 0.0;     // how far spawnOrigin moved it
-        PixelCorners corners;    // the pixel's corner rays along this path (footprints)
+        // The pixel's corner rays along this path, when a texture filter reads footprints
+        // (null otherwise: nothing is copied or computed for them).
+        const PixelCorners* corners = nullptr;
     };
     // One crossing of a dielectric interface: the indices on both sides and the media beyond.
     struct Interface {
@@ -92,13 +94,13 @@ class WhittedIntegrator {
         Color transmittance{1.0};  // product over the faces crossed
     };
     Ray spawn(const SurfaceHit& hit, const Vec3& point, const Vec3& sideNormal, const Vec3& dir,
-              const PixelCorners& corners) const;
+              const PixelCorners* corners) const;
     template <typename Probe>
     Color trace(const Ray& ray, RayKind kind, int depth, const Color& throughput,
                 const MediumStack& media, TraceContext& context, Probe& probe) const;
     template <typename Probe>
     Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
-                     const CornerHits& cornerHits, int depth, const Color& throughput,
+                     const CornerHits* cornerHits, int depth, const Color& throughput,
                      const MediumStack& media, TraceContext& context, Probe& probe) const;
     template <typename Probe>
     Color transmission(const Vec3& origin, const Vec3& dir, double distance, TraceContext& context,

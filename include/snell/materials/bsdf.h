@@ -75,13 +75,23 @@ struct ShadingContext {
 Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
                   const ShadingContext& context);
 
-// Radiance emitted by the surface toward the viewer, W/(sr m^2).
-Color emittedRadiance(const Material& material, const ShadingPoint& point,
-                      const ShadingContext& context);
+// The texture of a colour-valued key at the point (out of line; materialColor calls it).
+Color textureColor(const Material& material, ColorSlot slot, const ShadingPoint& point,
+                   const ShadingContext& context);
 
 // The value of a colour-valued key at the point: its constant times its texture, if any.
-Color materialColor(const Material& material, ColorSlot slot, const Color& constant,
-                    const ShadingPoint& point, const ShadingContext& context);
+// Inline: every hit asks for several, and most are constants.
+inline Color materialColor(const Material& material, ColorSlot slot, const Color& constant,
+                           const ShadingPoint& point, const ShadingContext& context) {
+    if (material.texture(slot) < 0) return constant;
+    return constant * textureColor(material, slot, point, context);
+}
+
+// Radiance emitted by the surface toward the viewer, W/(sr m^2).
+inline Color emittedRadiance(const Material& material, const ShadingPoint& point,
+                             const ShadingContext& context) {
+    return materialColor(material, ColorSlot::Emission, material.emission, point, context);
+}
 
 // Ka, the reflectance of ambient light (the local model only; 0 for the other types).
 Color ambientReflectance(const Bsdf& bsdf);

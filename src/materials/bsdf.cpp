@@ -37,8 +37,8 @@ Color textureColor(const Material& material, ColorSlot slot, const ShadingPoint&
                          point.footprint);
 }
 
-Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
-                  const ShadingContext& context) {
+Bsdf evalMaterialAt(const Material& material, const ShadingPoint& point,
+                    const ShadingContext& context) {
     auto color = [&](ColorSlot slot, const Color& constant) {
         return materialColor(material, slot, constant, point, context);
     };
@@ -71,11 +71,6 @@ Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
                           },
                       },
                       material.kind);
-}
-
-Color ambientReflectance(const Bsdf& bsdf) {
-    const auto* phong = std::get_if<PhongBsdf>(&bsdf);
-    return phong ? phong->local.ka : Color(0.0);
 }
 
 Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,

@@ -72,8 +72,17 @@ struct ShadingContext {
 // The BSDF of `material` at `point`. Rough glass becomes smooth glass where the microfacet
 // lobe is a delta (effectivelySmooth roughness) or the interface is index-matched, and
 // under BsdfScope::Specular.
-Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
-                  const ShadingContext& context);
+Bsdf evalMaterialAt(const Material& material, const ShadingPoint& point,
+                    const ShadingContext& context);
+// Inline for the common case, an untextured opaque material (every hit asks); the rest in
+// evalMaterialAt.
+inline Bsdf evalMaterial(const Material& material, const ShadingPoint& point,
+                         const ShadingContext& context) {
+    const auto* opaque = material.as<OpaqueMaterial>();
+    if (opaque && context.scope != BsdfScope::Local && !material.textured())
+        return PhongBsdf{context.model, material.local, opaque->kr};
+    return evalMaterialAt(material, point, context);
+}
 
 // The texture of a colour-valued key at the point (out of line; materialColor calls it).
 Color textureColor(const Material& material, ColorSlot slot, const ShadingPoint& point,
@@ -94,7 +103,10 @@ inline Color emittedRadiance(const Material& material, const ShadingPoint& point
 }
 
 // Ka, the reflectance of ambient light (the local model only; 0 for the other types).
-Color ambientReflectance(const Bsdf& bsdf);
+inline Color ambientReflectance(const Bsdf& bsdf) {
+    const auto* phong = std::get_if<PhongBsdf>(&bsdf);
+    return phong ? phong->local.ka : Color(0.0);
+}
 
 // Whether evalBsdf can be non-zero (some lobe is not a delta), and whether light arriving
 // from the far side of the surface can reach wo through it.

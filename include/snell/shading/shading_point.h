@@ -28,9 +28,10 @@ struct ShadingPoint {
     // light is above the surface (the terminator rule, shading/direct_light.h).
     bool smooth = false;
     bool front = true;  // wo on the side ng points to
-    Vec2 uv{0.0};
-    Vec3 dpdu{0.0}, dpdv{0.0};
-    Vec3 dndu{0.0}, dndv{0.0};
+    // Set only when hasSurfaceFrame (left uninitialised otherwise: every hit makes one).
+    Vec2 uv;
+    Vec3 dpdu, dpdv;
+    Vec3 dndu, dndv;
     bool hasSurfaceFrame = false;  // uv and the derivatives were computed
     UvFootprint footprint;
     double featureSize = 0.0;  // size of the primitive, metres (ray offsets)

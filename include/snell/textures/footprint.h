@@ -10,8 +10,8 @@
 namespace snell {
 
 struct UvFootprint {
-    std::array<Vec2, 4> corners{};  // in order around the pixel (either orientation)
-    bool valid = false;             // false: nothing computed it (the filters point-sample)
+    std::array<Vec2, 4> corners;  // in order around the pixel (either orientation); set if valid
+    bool valid = false;           // false: nothing computed it (the filters fall back)
 };
 
 }  // namespace snell

@@ -208,7 +208,7 @@ struct Importer {
         auto textureSlot = [&](int texture, const char* slot, const char* fallback) {
             if (texture < 0) return;
             warn("material \"" + label + "\": " + slot + " (texture " + std::to_string(texture) +
-                 ") ignored, snell does not support textures yet; " + fallback);
+                 ") ignored, glTF textures are not imported yet; " + fallback);
         };
         textureSlot(g->pbrMetallicRoughness.baseColorTexture.index, "baseColorTexture",
                     "using baseColorFactor only");
@@ -230,7 +230,7 @@ struct Importer {
                                                     "transmissionFactor", 0.0, &hasTransmission);
         if (extensionHasTexture(g->extensions, "KHR_materials_transmission", "transmissionTexture"))
             warn("material \"" + label +
-                 "\": transmissionTexture ignored, snell does not support textures yet; using "
+                 "\": transmissionTexture ignored, glTF textures are not imported yet; using "
                  "transmissionFactor only");
         if (g->extensions.count("KHR_materials_volume"))
             warn("material \"" + label +

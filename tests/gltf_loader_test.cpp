@@ -266,7 +266,7 @@ TEST_F(GltfLoader, IorGivesDielectricMaterials) {
 
 TEST_F(GltfLoader, TexturesAreWarnedAbout) {
     const GltfImport imported = importGltfScene(kAssets + "BoxTextured/BoxTextured.gltf");
-    EXPECT_TRUE(anyWarningContains(imported, "baseColorTexture", "not support textures"));
+    EXPECT_TRUE(anyWarningContains(imported, "baseColorTexture", "textures are not imported"));
     ASSERT_EQ(imported.scene.objects.size(), 1u);
     EXPECT_EQ(imported.scene.objects[0].mesh.uvs.size(),
               imported.scene.objects[0].mesh.positions.size());

@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 
+#include "gltf_accessors.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
 
@@ -46,8 +47,11 @@ std::string trimmed(std::string s) {
 
 // Everything one import shares.
 struct Importer {
+    explicit Importer(std::string file) : path(std::move(file)), accessors(model, path) {}
+
     std::string path;
     tinygltf::Model model;
+    gltf::AccessorReader accessors;  // every read of buffer data goes through it
     GltfImport out;
     std::map<int, int> materialIndex;  // glTF material (-1: the default) -> Scene index
     bool cameraFound = false;
@@ -56,105 +60,6 @@ struct Importer {
         throw UserError(SourceLocation{path, where, 0, 0}, message);
     }
     void warn(const std::string& message) { out.warnings.push_back(message); }
-
-    // ---- accessors -------------------------------------------------------------------
-
-    // Reads accessor `index` as `count` x `components` doubles (normalised integers are
-    // mapped to [0, 1] or [-1, 1] as the glTF spec says; unnormalised ones kept as is).
-    std::vector<double> readAccessor(int index, int components, const std::string& what) {
-        const std::string where = "accessors[" + std::to_string(index) + "]";
-        if (index < 0 || index >= static_cast<int>(model.accessors.size()))
-            fail(what, "accessor " + std::to_string(index) + " does not exist");
-        const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
-        const int n = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-        if (n != components)
-            fail(where, what + ": expected " + std::to_string(components) +
-                            " components per element, got " + std::to_string(n));
-        if (a.sparse.isSparse) fail(where, what + ": sparse accessors are not supported");
-        const int componentSize =
-            tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
-        if (componentSize <= 0) fail(where, what + ": unknown component type");
-        std::vector<double> values(a.count * static_cast<std::size_t>(components), 0.0);
-        if (a.bufferView < 0) return values;  // all zeros, by the spec
-        if (a.bufferView >= static_cast<int>(model.bufferViews.size()))
-            fail(where, what + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
-        const tinygltf::BufferView& view =
-            model.bufferViews[static_cast<std::size_t>(a.bufferView)];
-        if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
-            fail(where, what + ": buffer " + std::to_string(view.buffer) + " does not exist");
-        const std::vector<unsigned char>& data =
-            model.buffers[static_cast<std::size_t>(view.buffer)].data;
-        const int strideOrError = a.ByteStride(view);
-        if (strideOrError <= 0) fail(where, what + ": invalid byte stride");
-        const std::size_t stride = static_cast<std::size_t>(strideOrError);
-        const std::size_t element = static_cast<std::size_t>(componentSize * components);
-        const std::size_t start = view.byteOffset + a.byteOffset;
-        if (a.count > 0) {
-            const std::size_t end = start + stride * (a.count - 1) + element;
-            if (end > view.byteOffset + view.byteLength || end > data.size())
-                fail(where, what + ": reads past the end of its buffer view");
-        }
-        for (std::size_t i = 0; i < a.count; ++i) {
-            const unsigned char* p = data.data() + start + i * stride;
-            for (int c = 0; c < components; ++c) {
-                const unsigned char* q = p + c * componentSize;
-                double v = 0.0;
-                switch (a.componentType) {
-                    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-                        std::int8_t x;
-                        std::memcpy(&x, q, 1);
-                        v = a.normalized ? std::max(x / 127.0, -1.0) : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-                        std::uint8_t x;
-                        std::memcpy(&x, q, 1);
-                        v = a.normalized ? x / 255.0 : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-                        std::int16_t x;
-                        std::memcpy(&x, q, 2);
-                        v = a.normalized ? std::max(x / 32767.0, -1.0) : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-                        std::uint16_t x;
-                        std::memcpy(&x, q, 2);
-                        v = a.normalized ? x / 65535.0 : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_INT: {
-                        std::int32_t x;
-                        std::memcpy(&x, q, 4);
-                        v = x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-                        std::uint32_t x;
-                        std::memcpy(&x, q, 4);
-                        v = a.normalized ? x / 4294967295.0 : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-                        float x;
-                        std::memcpy(&x, q, 4);
-                        v = x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-                        std::memcpy(&v, q, 8);
-                        break;
-                    }
-                    default:
-                        fail(where, what + ": unknown component type");
-                }
-                if (!std::isfinite(v)) fail(where, what + ": value is not finite");
-                values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = v;
-            }
-        }
-        return values;
-    }
 
     // ---- materials -------------------------------------------------------------------
 
@@ -328,16 +233,16 @@ struct Importer {
 
         const Mat3 linear(world);
         const Mat3 normalMatrix = glm::transpose(glm::inverse(linear));
-        const std::vector<double> positions = readAccessor(pos->second, 3, where + ".POSITION");
-        const std::size_t vertexCount = positions.size() / 3;
+        // Every accessor of the primitive is checked before any is read.
+        const std::size_t vertexCount = accessors.checkPrimitive(p, where);
+        const std::vector<double> positions =
+            accessors.readFloats(pos->second, {"POSITION", where});
         m.positions.reserve(vertexCount);
         for (std::size_t i = 0; i < vertexCount; ++i)
             m.positions.push_back(Vec3(
                 world * Vec4(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2], 1.0)));
         if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) {
-            const std::vector<double> normals = readAccessor(it->second, 3, where + ".NORMAL");
-            if (normals.size() != positions.size())
-                fail(where, "NORMAL and POSITION counts differ");
+            const std::vector<double> normals = accessors.readFloats(it->second, {"NORMAL", where});
             m.normals.reserve(vertexCount);
             for (std::size_t i = 0; i < vertexCount; ++i) {
                 Vec3 n =
@@ -347,25 +252,17 @@ struct Importer {
             }
         }
         if (auto it = p.attributes.find("TEXCOORD_0"); it != p.attributes.end()) {
-            const std::vector<double> uvs = readAccessor(it->second, 2, where + ".TEXCOORD_0");
-            if (uvs.size() / 2 != vertexCount) fail(where, "TEXCOORD_0 and POSITION counts differ");
+            const std::vector<double> uvs = accessors.readFloats(it->second, {"TEXCOORD_0", where});
             m.uvs.reserve(vertexCount);
             for (std::size_t i = 0; i < vertexCount; ++i)
                 m.uvs.push_back(Vec2(uvs[2 * i], uvs[2 * i + 1]));
         }
-        std::vector<std::uint64_t> indices;
+        std::vector<std::uint32_t> indices;
         if (p.indices >= 0) {
-            const std::vector<double> raw = readAccessor(p.indices, 1, where + ".indices");
-            indices.reserve(raw.size());
-            for (double v : raw) {
-                if (!(v >= 0.0 && v < static_cast<double>(vertexCount)))
-                    fail(where + ".indices", "index " + std::to_string(static_cast<long long>(v)) +
-                                                 " out of range (" + std::to_string(vertexCount) +
-                                                 " vertices)");
-                indices.push_back(static_cast<std::uint64_t>(v));
-            }
+            indices = accessors.readIndices(p.indices, {"indices", where}, vertexCount);
         } else {
-            for (std::size_t i = 0; i < vertexCount; ++i) indices.push_back(i);
+            for (std::size_t i = 0; i < vertexCount; ++i)
+                indices.push_back(static_cast<std::uint32_t>(i));
         }
         if (indices.size() % 3 != 0)
             warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) + ": " +
@@ -375,8 +272,7 @@ struct Importer {
         // so triangles stay counter-clockwise seen from outside.
         const bool mirrored = glm::determinant(linear) < 0.0;
         for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-            glm::uvec3 tri(static_cast<unsigned>(indices[t]), static_cast<unsigned>(indices[t + 1]),
-                           static_cast<unsigned>(indices[t + 2]));
+            glm::uvec3 tri(indices[t], indices[t + 1], indices[t + 2]);
             if (mirrored) std::swap(tri.y, tri.z);
             m.triangles.push_back(tri);
         }
@@ -556,6 +452,7 @@ struct Importer {
                                 (what.empty() ? "tinygltf gave no reason" : what));
         }
         if (!gltfWarn.empty()) warn("tinygltf: " + trimmed(gltfWarn));
+        accessors.checkBufferViews();
         static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_ior",
                                                         "KHR_materials_transmission"};
         for (const std::string& e : model.extensionsRequired)
@@ -596,8 +493,7 @@ bool isGltfPath(const std::string& path) {
 }
 
 GltfImport importGltfScene(const std::string& path) {
-    Importer importer;
-    importer.path = path;
+    Importer importer(path);
     importer.run();
     return std::move(importer.out);
 }

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "gltf_test_files.h"
 #include "snell/core/error.h"
 #include "snell/scene/gltf_loader.h"
 #include "test_support.h"
@@ -18,56 +19,9 @@ namespace snell {
 namespace {
 
 using nlohmann::json;
-
-std::string base64(const std::string& bytes) {
-    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    for (std::size_t i = 0; i < bytes.size(); i += 3) {
-        std::uint32_t v = static_cast<std::uint8_t>(bytes[i]) << 16;
-        if (i + 1 < bytes.size()) v |= static_cast<std::uint8_t>(bytes[i + 1]) << 8;
-        if (i + 2 < bytes.size()) v |= static_cast<std::uint8_t>(bytes[i + 2]);
-        out += table[(v >> 18) & 63];
-        out += table[(v >> 12) & 63];
-        out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
-        out += i + 2 < bytes.size() ? table[v & 63] : '=';
-    }
-    return out;
-}
-
-template <typename T>
-void append(std::string& bytes, T value) {
-    char raw[sizeof(T)];
-    std::memcpy(raw, &value, sizeof(T));
-    bytes.append(raw, sizeof(T));
-}
-
-json dataBuffer(const std::string& bytes) {
-    return {{"byteLength", bytes.size()},
-            {"uri", "data:application/octet-stream;base64," + base64(bytes)}};
-}
-
-// One triangle: bufferView 0 = three VEC3 float positions (36 bytes), bufferView 1 =
-// three unsigned short indices (6 bytes, padded to 8); accessors 0 and 1 read them.
-json triangle() {
-    std::string bytes;
-    for (float v : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) append(bytes, v);
-    for (std::uint16_t i : {0, 1, 2}) append(bytes, i);
-    append(bytes, std::uint16_t{0});
-    return {
-        {"asset", {{"version", "2.0"}}},
-        {"scene", 0},
-        {"scenes", {{{"nodes", {0}}}}},
-        {"nodes", {{{"mesh", 0}}}},
-        {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
-        {"buffers", {dataBuffer(bytes)}},
-        {"bufferViews",
-         {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
-          {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 6}}}},
-        {"accessors",
-         {{{"bufferView", 0}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
-          {{"bufferView", 1}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}}},
-    };
-}
+using test::append;
+using test::dataBuffer;
+using test::triangle;
 
 std::string writeGltf(const json& doc) {
     const std::string path = test::makeTempDir() + "/broken.gltf";

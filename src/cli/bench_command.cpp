@@ -17,7 +17,7 @@ namespace snell::cli {
 namespace {
 
 struct BenchArgs {
-    std::string scene;
+    SceneInput scene;
     int width = 1920, height = 1080, spp = 1, threads = 0, repeats = 3;
 };
 

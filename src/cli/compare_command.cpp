@@ -82,7 +82,7 @@ void addRasterOptions(CLI::App* sub, RasterOptions& options) {
 namespace {
 
 struct CompareArgs {
-    std::string scene;
+    SceneInput scene;
     std::string output = "compare.png";
     int width = 0, height = 0, threads = 0, profileRow = -1;
     double diffGain = 10.0;
@@ -175,7 +175,7 @@ int runCompare(const CompareArgs& args) {
 }
 
 struct BenchArgs {
-    std::string scene;
+    SceneInput scene;
     int width = 1920, height = 1080, threads = 0, repeats = 3;
     bool whitted = true;
     RasterOptions raster;

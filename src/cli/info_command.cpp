@@ -9,7 +9,7 @@
 namespace snell::cli {
 
 Command addInfoCommand(CLI::App& app) {
-    auto scenePath = std::make_shared<std::string>();
+    auto scenePath = std::make_shared<SceneInput>();
     CLI::App* sub = app.add_subcommand(
         "info", "Print a scene's objects, lights, materials and which stages will run");
     addSceneArgument(sub, *scenePath);

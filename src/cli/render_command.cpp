@@ -24,7 +24,7 @@ namespace snell::cli {
 namespace {
 
 struct RenderArgs {
-    std::string scene;
+    SceneInput scene;
     std::string output = "snell.png";
     int width = 0, height = 0, spp = 0, threads = 0;
     std::uint64_t seed = 0;
@@ -81,10 +81,11 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     }
     // The scene hash: the scene text and every setting that changes the samples.
     std::ostringstream key;
-    if (!args.scene.empty()) key << std::ifstream(args.scene, std::ios::binary).rdbuf();
+    if (!args.scene.path.empty()) key << std::ifstream(args.scene.path, std::ios::binary).rdbuf();
     key << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed
         << "|depth " << options.path.maxDepth << "|rr " << options.path.rouletteDepth;
-    const std::string sceneHash = hashHex(args.scene.empty() ? key.str() + "<default>" : key.str());
+    const std::string sceneHash =
+        hashHex(args.scene.path.empty() ? key.str() + "<default>" : key.str());
 
     const Accel accel(scene);
     interrupted.store(false);

@@ -7,10 +7,11 @@
 
 namespace snell::cli {
 
-Scene loadSceneOrDefault(const std::string& path) {
+Scene loadSceneOrDefault(const SceneInput& input) {
+    const std::string& path = input.path;
     if (path.empty()) return defaultScene();
     if (isGltfPath(path)) {  // .gltf / .glb: glTF 2.0 import (docs/gltf.md)
-        GltfImport imported = importGltfScene(path);
+        GltfImport imported = importGltfScene(path, {input.allowExternalUris});
         for (const std::string& w : imported.warnings)
             std::cerr << "snell: warning: " << path << ": " << w << "\n";
         return std::move(imported.scene);
@@ -18,10 +19,13 @@ Scene loadSceneOrDefault(const std::string& path) {
     return loadScene(path);
 }
 
-void addSceneArgument(CLI::App* command, std::string& scene) {
+void addSceneArgument(CLI::App* command, SceneInput& scene) {
     command->add_option(
-        "scene", scene,
+        "scene", scene.path,
         "Scene file (snell JSON, or glTF 2.0 .gltf/.glb); omit for the built-in default scene");
+    command->add_flag("--allow-external-uris", scene.allowExternalUris,
+                      "glTF: let buffer and image URIs read files outside the glTF file's "
+                      "folder (absolute paths, .., symbolic links)");
 }
 
 void addSizeOptions(CLI::App* command, int& width, int& height, const std::string& what,

@@ -9,11 +9,17 @@
 
 namespace snell::cli {
 
-// Loads `path`, or the default scene when it is empty.
-Scene loadSceneOrDefault(const std::string& path);
+// The scene a command reads, and how.
+struct SceneInput {
+    std::string path;                // empty: the built-in default scene
+    bool allowExternalUris = false;  // glTF: may read files outside the file's folder
+};
 
-// The optional SCENE positional.
-void addSceneArgument(CLI::App* command, std::string& scene);
+// Loads `input.path`, or the default scene when it is empty.
+Scene loadSceneOrDefault(const SceneInput& input);
+
+// The optional SCENE positional and --allow-external-uris.
+void addSceneArgument(CLI::App* command, SceneInput& scene);
 // --width and --height in pixels, described as `what` ("Image", "Panel", ...).
 void addSizeOptions(CLI::App* command, int& width, int& height, const std::string& what,
                     bool showDefaults);

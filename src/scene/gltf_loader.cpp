@@ -16,6 +16,7 @@
 #include <set>
 
 #include "gltf_accessors.h"
+#include "gltf_resources.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
 
@@ -42,6 +43,14 @@ bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
 
 std::string trimmed(std::string s) {
     while (!s.empty() && (s.back() == '\n' || s.back() == '\r' || s.back() == ' ')) s.pop_back();
+    return s;
+}
+
+// tinygltf quotes whole URIs in its messages: a data URI can be megabytes long.
+std::string clipped(std::string s) {
+    constexpr std::size_t kMaxMessage = 400;
+    if (s.size() > kMaxMessage)
+        s = s.substr(0, kMaxMessage) + "... (" + std::to_string(s.size()) + " characters)";
     return s;
 }
 
@@ -437,21 +446,29 @@ struct Importer {
             "W/m^2 from above the camera) and an ambient light (Ia = 1)");
     }
 
-    void run() {
+    void run(std::string_view bytes, bool binary, const GltfImportOptions& options) {
+        const std::string_view json = binary ? gltf::glbJsonChunk(bytes, path) : bytes;
+        // URIs, data URIs and declared sizes are checked before tinygltf reads anything,
+        // and tinygltf opens files only through the guard.
+        gltf::ResourceGuard resources(path, json, options.allowExternalUris, bytes.size());
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(skipImage, nullptr);
+        loader.SetFsCallbacks(resources.callbacks());
         std::string err, gltfWarn;
-        const bool binary = lowercaseExtension(path) == ".glb";
-        const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &gltfWarn, path)
-                               : loader.LoadASCIIFromFile(&model, &err, &gltfWarn, path);
+        const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+        // Sizes below 4 GiB (checked) fit tinygltf's unsigned int.
+        const bool ok =
+            binary ? loader.LoadBinaryFromMemory(&model, &err, &gltfWarn, data,
+                                                 static_cast<unsigned int>(bytes.size()), "")
+                   : loader.LoadASCIIFromString(&model, &err, &gltfWarn, json.data(),
+                                                static_cast<unsigned int>(json.size()), "");
+        resources.throwIfRefused();
         if (!ok) {
-            std::ifstream probe(path);
-            const std::string what = trimmed(err.empty() ? gltfWarn : err);
+            const std::string what = clipped(trimmed(err.empty() ? gltfWarn : err));
             throw UserError(SourceLocation{path, "", 0, 0},
-                            std::string(probe ? "invalid glTF: " : "cannot open the glTF file: ") +
-                                (what.empty() ? "tinygltf gave no reason" : what));
+                            "invalid glTF: " + (what.empty() ? "tinygltf gave no reason" : what));
         }
-        if (!gltfWarn.empty()) warn("tinygltf: " + trimmed(gltfWarn));
+        if (!gltfWarn.empty()) warn("tinygltf: " + clipped(trimmed(gltfWarn)));
         accessors.checkBufferViews();
         static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_ior",
                                                         "KHR_materials_transmission"};
@@ -492,9 +509,19 @@ bool isGltfPath(const std::string& path) {
     return ext == ".gltf" || ext == ".glb";
 }
 
-GltfImport importGltfScene(const std::string& path) {
-    Importer importer(path);
-    importer.run();
+GltfImport importGltfScene(const std::string& path, const GltfImportOptions& options) {
+    const std::string bytes = gltf::readGltfFile(path);
+    return importGltfFromMemory(bytes, path, lowercaseExtension(path) == ".glb", options);
+}
+
+GltfImport importGltfFromMemory(std::string_view bytes, const std::string& name, bool binary,
+                                const GltfImportOptions& options) {
+    if (bytes.size() >= kMaxGltfBytes)
+        throw UserError(SourceLocation{name, "", 0, 0},
+                        "the glTF data is " + std::to_string(bytes.size()) +
+                            " bytes, more than snell's limit of " + gltf::limitText());
+    Importer importer(name);
+    importer.run(bytes, binary, options);
     return std::move(importer.out);
 }
 

@@ -6,7 +6,12 @@
 // silently: other primitive modes, textures, vertex colours, skins, orthographic
 // cameras, light ranges. A missing file, malformed glTF or an unsupported required
 // extension is a UserError naming the file.
+//
+// Hostile files: every accessor is checked against the data before it is read, and a
+// file reads nothing outside its own folder unless allowed (docs/gltf.md, "Validation").
+#include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "snell/scene/scene.h"
@@ -18,9 +23,25 @@ struct GltfImport {
     std::vector<std::string> warnings;  // one line each, without a "warning:" prefix
 };
 
+// The most a glTF import reads: the file itself plus every buffer and image file it
+// names, in bytes (4 GiB). Declared buffer sizes are held to it too.
+inline constexpr std::uint64_t kMaxGltfBytes = std::uint64_t{4} << 30;
+
+struct GltfImportOptions {
+    // Let buffer and image URIs name files outside the glTF file's folder (absolute
+    // paths, "..", symbolic links out of it). Off: such a URI is a UserError, so a file
+    // cannot make snell read elsewhere (snell's --allow-external-uris turns it on).
+    bool allowExternalUris = false;
+};
+
 // Reads `path` (.glb: binary container, anything else: JSON glTF) into a Scene in world
 // space with the physical reflection model.
-GltfImport importGltfScene(const std::string& path);
+GltfImport importGltfScene(const std::string& path, const GltfImportOptions& options = {});
+
+// The same from `bytes` already in memory (a GLB container when `binary`, else glTF JSON);
+// `name` stands for the file in messages, and relative URIs resolve against its folder.
+GltfImport importGltfFromMemory(std::string_view bytes, const std::string& name, bool binary,
+                                const GltfImportOptions& options = {});
 
 // The scene of importGltfScene(path); its warnings are dropped.
 Scene loadGltfScene(const std::string& path);

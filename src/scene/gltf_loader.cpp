@@ -17,6 +17,7 @@
 
 #include "gltf_accessors.h"
 #include "gltf_resources.h"
+#include "json_locations.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
 
@@ -448,6 +449,7 @@ struct Importer {
 
     void run(std::string_view bytes, bool binary, const GltfImportOptions& options) {
         const std::string_view json = binary ? gltf::glbJsonChunk(bytes, path) : bytes;
+        checkJsonNesting(json, path);  // tinygltf reads extras recursively
         // URIs, data URIs and declared sizes are checked before tinygltf reads anything,
         // and tinygltf opens files only through the guard.
         gltf::ResourceGuard resources(path, json, options.allowExternalUris, bytes.size());

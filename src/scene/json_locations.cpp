@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "snell/core/error.h"
+
 namespace snell {
 
 namespace {
@@ -116,6 +118,31 @@ TextPosition positionOfOffset(std::string_view text, std::size_t offset) {
         }
     }
     return p;
+}
+
+void checkJsonNesting(std::string_view text, const std::string& file) {
+    int depth = 0;
+    bool inString = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (inString) {
+            if (c == '\\')
+                ++i;  // the escaped character cannot end the string
+            else if (c == '"')
+                inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth) {
+                const TextPosition p = positionOfOffset(text, i);
+                throw UserError(SourceLocation{file, "", p.line, p.column},
+                                "arrays and objects nested more than " +
+                                    std::to_string(kMaxJsonDepth) + " deep (snell's limit)");
+            }
+        } else if ((c == ']' || c == '}') && depth > 0) {
+            --depth;
+        }
+    }
 }
 
 }  // namespace snell

@@ -27,4 +27,14 @@ JsonLocations locateJsonValues(std::string_view text);
 // Position of byte `offset` in `text` (1-based line and column).
 TextPosition positionOfOffset(std::string_view text, std::size_t offset);
 
+// The deepest nesting of arrays and objects a scene or glTF file may have: far beyond any
+// real file (snell scenes nest 4 deep), far below what the recursive readers of a parsed
+// value (the scanner above, nlohmann's dump, tinygltf's extras) can take on any stack.
+inline constexpr int kMaxJsonDepth = 256;
+
+// A UserError at `file`:line:column of the first '[' or '{' nested deeper than
+// kMaxJsonDepth. A linear scan without recursion that skips strings: any text, valid
+// JSON or not, is safe to give it, before a parser sees it.
+void checkJsonNesting(std::string_view text, const std::string& file);
+
 }  // namespace snell

@@ -518,6 +518,7 @@ Scene readScene(const json& root, const ParseContext& context) {
 }  // namespace
 
 Scene parseScene(std::string_view text, const std::string& sourceName) {
+    checkJsonNesting(text, sourceName);  // before anything recursive sees the text
     ParseContext context{sourceName, {}};
     json root;
     try {

@@ -64,3 +64,9 @@ if(SNELL_BENCH_SOURCES)
     target_compile_options(snell_bench PRIVATE ${SNELL_WARNINGS})
     target_link_libraries(snell_bench PRIVATE snell_lib benchmark::benchmark benchmark::benchmark_main)
 endif()
+
+# libFuzzer targets in tests/fuzz: only with clang, in the `fuzz` preset (docs/fuzzing.md).
+option(SNELL_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(SNELL_FUZZ)
+    add_subdirectory(tests/fuzz)
+endif()

@@ -12,6 +12,9 @@ packages=(
     libopencv-core-dev
     # tools/plot_error.py: error against time, log-log (snell render --log).
     python3-matplotlib
+    # tools/fuzz.sh: the `fuzz` preset builds with clang; libFuzzer and the sanitizer
+    # runtimes are in libclang-rt-14-dev (without it -fsanitize=fuzzer does not link).
+    clang libclang-rt-14-dev
 )
 
 missing=()

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "exr_header.h"
 #include "oiio_metadata.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
@@ -115,10 +116,16 @@ void writeFilm(const std::string& path, const Film& film, const ImageMetadata& m
 }
 
 Film readFilm(const std::string& path, ImageMetadata* metadata) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in)
+    // A film is always OpenEXR (writeFilm), so only the EXR reader sees the file: OIIO's
+    // open() would hand a file that is not EXR to each of its ~30 other readers in turn
+    // (movie decoders among them), a needless exposure for `snell merge` of foreign files.
+    // The header is checked first: OpenEXR allocates whatever a header declares.
+    const ExrHeaderFacts facts = checkExrHeader(path);
+    auto in = OIIO::ImageInput::create("openexr");
+    OIIO::ImageSpec opened;
+    if (!in || !in->open(path, opened))
         throw UserError(SourceLocation{path, "", 0, 0},
-                        "cannot read the image: " + OIIO::geterror());
+                        "cannot read the image: " + (in ? in->geterror() : OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
     // Find every channel by name: EXR stores channels sorted, readers may reorder them.
     int index[kChannelCount];
@@ -130,6 +137,20 @@ Film readFilm(const std::string& path, ImageMetadata* metadata) {
                                 "\" channel (render it with --sample-range A:B to an .exr)");
         index[k] = static_cast<int>(it - spec.channelnames.begin());
     }
+    // Before allocating: pixel data the file cannot hold is a corrupt file, not a request
+    // for gigabytes.
+    std::uint64_t pixelBytes = 0;
+    for (int c = 0; c < spec.nchannels; ++c)
+        pixelBytes += static_cast<std::uint64_t>(spec.channelformat(c).size()) *
+                      static_cast<std::uint64_t>(spec.width) *
+                      static_cast<std::uint64_t>(spec.height);
+    if (spec.width != facts.width || spec.height != facts.height ||
+        pixelBytes > maxExrPixelBytes(facts.compression, facts.fileSize))
+        throw UserError(SourceLocation{path, "", 0, 0},
+                        "corrupt EXR: " + std::to_string(spec.width) + " x " +
+                            std::to_string(spec.height) + " pixels of " +
+                            std::to_string(spec.nchannels) + " channels cannot be stored in its " +
+                            std::to_string(facts.fileSize) + " bytes");
     std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
         throw UserError(SourceLocation{path, "", 0, 0}, "cannot read the image: " + in->geterror());
@@ -142,9 +163,11 @@ Film readFilm(const std::string& path, ImageMetadata* metadata) {
             p.m2[c] = px[index[6 + c]];
         }
         const float n = px[index[9]];
-        if (!(n >= 0.0f) || n != std::floor(n))
+        // In range before the conversion: a float beyond 2^32 (or infinite) converted to
+        // uint32 is undefined behaviour (found by fuzzing).
+        if (!(n >= 0.0f && n < 4294967296.0f) || n != std::floor(n))
             throw UserError(SourceLocation{path, "", 0, 0},
-                            "corrupt film: a sample count is not a whole number");
+                            "corrupt film: a sample count is not a whole number in [0, 2^32)");
         p.n = static_cast<std::uint32_t>(n);
     }
     appendStringAttributes(spec, metadata);

@@ -90,6 +90,26 @@ TEST(ExrHeader, AnAttributeLargerThanTheFileIsRefused) {
     EXPECT_CONTAINS(readFilmError(bytes), "attribute \"channels\" declares -4 bytes");
 }
 
+// OpenEXR reads fixed-size values with their own size: a declared size that differs
+// would desynchronise it from the header (fuzz_film, oom-7ce7a01a: pixelAspectRatio as 1
+// byte, and OpenEXR then read garbage as a 2 GB attribute).
+TEST(ExrHeader, DeclaredSizesMustMatchTheTypeAndTheValue) {
+    std::string bytes = filmBytes();
+    std::size_t sizeField = 0;
+    ASSERT_NE(attributeValue(bytes, "pixelAspectRatio", &sizeField), std::string::npos);
+    put32(bytes, sizeField, 1);
+    EXPECT_CONTAINS(readFilmError(bytes),
+                    "attribute \"pixelAspectRatio\" of type float has 1 bytes, not 4");
+    // A channel list declared shorter than its entries.
+    bytes = filmBytes();
+    ASSERT_NE(attributeValue(bytes, "channels", &sizeField), std::string::npos);
+    std::int32_t size;
+    std::memcpy(&size, &bytes[sizeField], 4);
+    put32(bytes, sizeField, size - 10);
+    EXPECT_CONTAINS(readFilmError(bytes),
+                    "attribute \"channels\" (chlist): a channel entry runs past the value");
+}
+
 TEST(ExrHeader, DataWindowsBeyondTheLimitAreRefused) {
     std::string bytes = filmBytes();
     const std::size_t window = attributeValue(bytes, "dataWindow");

@@ -1,8 +1,10 @@
 #include "exr_header.h"
 
+#include <algorithm>
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "snell/core/error.h"
 
@@ -25,12 +27,49 @@ int linesPerChunk(int compression) {
     }
 }
 
+// The sizes of OpenEXR's fixed-size attribute types ("OpenEXR File Layout", attribute
+// types). OpenEXR reads such a value with its own size whatever the file declares, so a
+// wrong declared size would desynchronise it from the header: it must match.
+std::int64_t fixedSizeOf(const std::string& type) {
+    static const std::pair<const char*, int> sizes[] = {{"box2i", 16},
+                                                        {"box2f", 16},
+                                                        {"chromaticities", 32},
+                                                        {"compression", 1},
+                                                        {"deepImageState", 1},
+                                                        {"double", 8},
+                                                        {"envmap", 1},
+                                                        {"float", 4},
+                                                        {"int", 4},
+                                                        {"keycode", 28},
+                                                        {"lineOrder", 1},
+                                                        {"m33f", 36},
+                                                        {"m33d", 72},
+                                                        {"m44f", 64},
+                                                        {"m44d", 128},
+                                                        {"rational", 8},
+                                                        {"tiledesc", 9},
+                                                        {"timecode", 8},
+                                                        {"v2i", 8},
+                                                        {"v2f", 8},
+                                                        {"v2d", 16},
+                                                        {"v3i", 12},
+                                                        {"v3f", 12},
+                                                        {"v3d", 24}};
+    for (const auto& [name, size] : sizes)
+        if (type == name) return size;
+    return -1;
+}
+
 std::int64_t littleEndian(const unsigned char* bytes, int size) {
     std::uint64_t v = 0;
     for (int i = size - 1; i >= 0; --i) v = (v << 8) | bytes[i];
     if (size == 4) return static_cast<std::int32_t>(static_cast<std::uint32_t>(v));
     return static_cast<std::int64_t>(v);
 }
+
+class HeaderReader;
+void checkVariableValue(const HeaderReader& r, const std::string& name, const std::string& type,
+                        const std::vector<unsigned char>& value);
 
 class HeaderReader {
   public:
@@ -76,6 +115,56 @@ class HeaderReader {
     std::uint64_t position_ = 0;
 };
 
+// The structure inside a variable-size value must end exactly at its declared size:
+// OpenEXR reads channel names up to a NUL, and string and preview sizes from the value.
+void checkVariableValue(const HeaderReader& r, const std::string& name, const std::string& type,
+                        const std::vector<unsigned char>& value) {
+    const auto fail = [&](const std::string& what) {
+        r.fail("not a valid EXR file: attribute \"" + name + "\" (" + type + "): " + what);
+    };
+    const std::size_t size = value.size();
+    std::size_t pos = 0;
+    if (type == "chlist") {
+        // Entries of name\0, int32 pixel type, uchar linear, 3 reserved, int32 x and y
+        // sampling; a NUL ends the list.
+        for (;;) {
+            if (pos >= size) fail("the channel list has no end");
+            if (value[pos] == 0) break;
+            const std::size_t end = static_cast<std::size_t>(
+                std::find(value.begin() + static_cast<std::ptrdiff_t>(pos), value.end(), 0) -
+                value.begin());
+            if (end == size || end - pos > 255 || size - end - 1 < 16)
+                fail("a channel entry runs past the value");
+            const unsigned char* entry = value.data() + end + 1;
+            const std::int64_t pixelType = littleEndian(entry, 4);
+            if (pixelType < 0 || pixelType > 2) fail("pixel type " + std::to_string(pixelType));
+            if (littleEndian(entry + 8, 4) < 1 || littleEndian(entry + 12, 4) < 1)
+                fail("a sampling rate below 1");
+            pos = end + 17;
+        }
+        if (pos + 1 != size) fail("bytes after the end of the channel list");
+    } else if (type == "stringvector") {
+        while (pos < size) {
+            if (size - pos < 4) fail("a string length runs past the value");
+            const std::int64_t length = littleEndian(value.data() + pos, 4);
+            pos += 4;
+            if (length < 0 || static_cast<std::uint64_t>(length) > size - pos)
+                fail("a string of " + std::to_string(length) + " bytes runs past the value");
+            pos += static_cast<std::size_t>(length);
+        }
+    } else {  // preview: uint32 width, height, then 4 bytes a pixel
+        if (size < 8) fail("shorter than its width and height");
+        const std::uint64_t w = static_cast<std::uint32_t>(littleEndian(value.data(), 4));
+        const std::uint64_t h = static_cast<std::uint32_t>(littleEndian(value.data() + 4, 4));
+        const std::uint64_t pixels = size - 8;
+        const bool fits =
+            w == 0 || h == 0 ? pixels == 0 : h <= pixels / 4 / w && w * h * 4 == pixels;
+        if (!fits)
+            fail(std::to_string(w) + " x " + std::to_string(h) + " pixels in " +
+                 std::to_string(size - 8) + " bytes");
+    }
+}
+
 }  // namespace
 
 ExrHeaderFacts checkExrHeader(const std::string& path) {
@@ -112,6 +201,15 @@ ExrHeaderFacts checkExrHeader(const std::string& path) {
                    std::to_string(bytes) + " bytes, more than the " +
                    std::to_string(r.remaining()) + " left in the file");
         const std::uint64_t n = static_cast<std::uint64_t>(bytes);
+        if (const std::int64_t fixed = fixedSizeOf(type); fixed >= 0 && fixed != bytes)
+            r.fail("not a valid EXR file: attribute \"" + name + "\" of type " + type + " has " +
+                   std::to_string(bytes) + " bytes, not " + std::to_string(fixed));
+        if (type == "chlist" || type == "stringvector" || type == "preview") {
+            std::vector<unsigned char> value(n);
+            r.read(value.data(), n, "attribute value");
+            checkVariableValue(r, name, type, value);
+            continue;
+        }
         if (name == "dataWindow" && type == "box2i" && n == 16) {
             r.read(word.data(), 16, "dataWindow");
             const std::int64_t x0 = littleEndian(word.data(), 4);

@@ -172,6 +172,11 @@ TEST(GltfResources, HugeDeclaredSizesAreRefusedBeforeAllocating) {
     doc["buffers"].push_back({{"byteLength", std::uint64_t{3} << 30}, {"uri", "b.bin"}});
     writeFile(path, doc.dump());
     EXPECT_CONTAINS(importError(path.string()), "buffers[1].byteLength: 3221225472 bytes");
+    // Written as a float, the same.
+    doc = test::triangle();
+    doc["buffers"][0]["byteLength"] = 1e15;
+    writeFile(path, doc.dump());
+    EXPECT_CONTAINS(importError(path.string()), "buffers[0].byteLength: 1000000000000000 bytes");
 }
 
 TEST(GltfResources, AFileAboveTheLimitIsRefusedBeforeReading) {

@@ -93,6 +93,14 @@ bool tinygltfDecodes(std::string_view header) {
     return false;
 }
 
+// A declared non-negative byte count; 1e15 written as a float counts too (capped where
+// uint64 ends).
+std::uint64_t byteCount(const nlohmann::json& value) {
+    if (!value.is_number_float()) return value.get<std::uint64_t>();
+    const double d = value.get<double>();
+    return d >= 1.8e19 ? std::numeric_limits<std::uint64_t>::max() : static_cast<std::uint64_t>(d);
+}
+
 bool isInside(const fs::path& path, const fs::path& folder) {
     const fs::path relative = path.lexically_relative(folder);
     return !relative.empty() && *relative.begin() != "..";
@@ -169,8 +177,8 @@ ResourceGuard::ResourceGuard(const std::string& file, std::string_view json, boo
             const nlohmann::json& b = (*buffers)[i];
             if (!b.is_object()) continue;
             const std::string where = "buffers[" + std::to_string(i) + "]";
-            if (auto n = b.find("byteLength"); n != b.end() && n->is_number_unsigned()) {
-                const std::uint64_t length = n->get<std::uint64_t>();
+            if (auto n = b.find("byteLength"); n != b.end() && n->is_number() && *n >= 0) {
+                const std::uint64_t length = byteCount(*n);
                 if (length > kMaxGltfBytes - declared)
                     fail(where + ".byteLength", std::to_string(length) +
                                                     " bytes would bring the buffers to more than "

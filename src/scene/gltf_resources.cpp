@@ -93,6 +93,12 @@ bool tinygltfDecodes(std::string_view header) {
     return false;
 }
 
+// A URI as quoted in a message: a hostile one can be megabytes long.
+std::string clippedUri(const std::string& uri) {
+    constexpr std::size_t kMax = 200;
+    return uri.size() <= kMax ? uri : uri.substr(0, kMax) + "...";
+}
+
 // A declared non-negative byte count; 1e15 written as a float counts too (capped where
 // uint64 ends).
 std::uint64_t byteCount(const nlohmann::json& value) {
@@ -225,19 +231,22 @@ void ResourceGuard::checkUri(const std::string& where, const std::string& uri) {
     if (decoded.find('\0') != std::string::npos) fail(where, "the URI contains a NUL byte");
     if (decoded.empty()) return;  // tinygltf reports the missing file
     const fs::path folder = fs::absolute(baseDir_.empty() ? "." : baseDir_).lexically_normal();
-    std::error_code error;
-    const fs::path root = fs::weakly_canonical(folder, error);
-    const fs::path target = fs::weakly_canonical(folder / decoded, error);
-    if (error) fail(where, "cannot resolve URI \"" + uri + "\": " + error.message());
+    std::error_code rootError, targetError;
+    const fs::path root = fs::weakly_canonical(folder, rootError);
+    const fs::path target = fs::weakly_canonical(folder / decoded, targetError);
+    const std::string quoted = "\"" + clippedUri(uri) + "\"";
+    if (rootError || targetError)
+        fail(where, "cannot resolve URI " + quoted + ": " +
+                        (rootError ? rootError : targetError).message());
     if (!allowExternal_) {
         const std::string allow = ": a glTF file may only read files in its own folder (" +
                                   root.string() + "); --allow-external-uris allows it";
         if (hasScheme(uri) || fs::path(decoded).is_absolute() || decoded[0] == '\\')
-            fail(where, "absolute URI \"" + uri + "\" refused" + allow);
+            fail(where, "absolute URI " + quoted + " refused" + allow);
         if (!isInside((folder / decoded).lexically_normal(), folder))
-            fail(where, "URI \"" + uri + "\" leads outside the folder" + allow);
+            fail(where, "URI " + quoted + " leads outside the folder" + allow);
         if (!isInside(target, root))
-            fail(where, "URI \"" + uri + "\" resolves through a symbolic link to " +
+            fail(where, "URI " + quoted + " resolves through a symbolic link to " +
                             target.string() + ", outside the folder" + allow);
     }
     targets_.emplace(decoded, target.string());

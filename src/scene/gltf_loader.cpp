@@ -15,6 +15,9 @@
 #include <map>
 #include <set>
 
+#include "gltf_accessors.h"
+#include "gltf_resources.h"
+#include "json_locations.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
 
@@ -44,10 +47,21 @@ std::string trimmed(std::string s) {
     return s;
 }
 
+// tinygltf quotes whole URIs in its messages: a data URI can be megabytes long.
+std::string clipped(std::string s) {
+    constexpr std::size_t kMaxMessage = 400;
+    if (s.size() > kMaxMessage)
+        s = s.substr(0, kMaxMessage) + "... (" + std::to_string(s.size()) + " characters)";
+    return s;
+}
+
 // Everything one import shares.
 struct Importer {
+    explicit Importer(std::string file) : path(std::move(file)), accessors(model, path) {}
+
     std::string path;
     tinygltf::Model model;
+    gltf::AccessorReader accessors;  // every read of buffer data goes through it
     GltfImport out;
     std::map<int, int> materialIndex;  // glTF material (-1: the default) -> Scene index
     bool cameraFound = false;
@@ -56,105 +70,6 @@ struct Importer {
         throw UserError(SourceLocation{path, where, 0, 0}, message);
     }
     void warn(const std::string& message) { out.warnings.push_back(message); }
-
-    // ---- accessors -------------------------------------------------------------------
-
-    // Reads accessor `index` as `count` x `components` doubles (normalised integers are
-    // mapped to [0, 1] or [-1, 1] as the glTF spec says; unnormalised ones kept as is).
-    std::vector<double> readAccessor(int index, int components, const std::string& what) {
-        const std::string where = "accessors[" + std::to_string(index) + "]";
-        if (index < 0 || index >= static_cast<int>(model.accessors.size()))
-            fail(what, "accessor " + std::to_string(index) + " does not exist");
-        const tinygltf::Accessor& a = model.accessors[static_cast<std::size_t>(index)];
-        const int n = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
-        if (n != components)
-            fail(where, what + ": expected " + std::to_string(components) +
-                            " components per element, got " + std::to_string(n));
-        if (a.sparse.isSparse) fail(where, what + ": sparse accessors are not supported");
-        const int componentSize =
-            tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
-        if (componentSize <= 0) fail(where, what + ": unknown component type");
-        std::vector<double> values(a.count * static_cast<std::size_t>(components), 0.0);
-        if (a.bufferView < 0) return values;  // all zeros, by the spec
-        if (a.bufferView >= static_cast<int>(model.bufferViews.size()))
-            fail(where, what + ": buffer view " + std::to_string(a.bufferView) + " does not exist");
-        const tinygltf::BufferView& view =
-            model.bufferViews[static_cast<std::size_t>(a.bufferView)];
-        if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
-            fail(where, what + ": buffer " + std::to_string(view.buffer) + " does not exist");
-        const std::vector<unsigned char>& data =
-            model.buffers[static_cast<std::size_t>(view.buffer)].data;
-        const int strideOrError = a.ByteStride(view);
-        if (strideOrError <= 0) fail(where, what + ": invalid byte stride");
-        const std::size_t stride = static_cast<std::size_t>(strideOrError);
-        const std::size_t element = static_cast<std::size_t>(componentSize * components);
-        const std::size_t start = view.byteOffset + a.byteOffset;
-        if (a.count > 0) {
-            const std::size_t end = start + stride * (a.count - 1) + element;
-            if (end > view.byteOffset + view.byteLength || end > data.size())
-                fail(where, what + ": reads past the end of its buffer view");
-        }
-        for (std::size_t i = 0; i < a.count; ++i) {
-            const unsigned char* p = data.data() + start + i * stride;
-            for (int c = 0; c < components; ++c) {
-                const unsigned char* q = p + c * componentSize;
-                double v = 0.0;
-                switch (a.componentType) {
-                    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-                        std::int8_t x;
-                        std::memcpy(&x, q, 1);
-                        v = a.normalized ? std::max(x / 127.0, -1.0) : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: {
-                        std::uint8_t x;
-                        std::memcpy(&x, q, 1);
-                        v = a.normalized ? x / 255.0 : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-                        std::int16_t x;
-                        std::memcpy(&x, q, 2);
-                        v = a.normalized ? std::max(x / 32767.0, -1.0) : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-                        std::uint16_t x;
-                        std::memcpy(&x, q, 2);
-                        v = a.normalized ? x / 65535.0 : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_INT: {
-                        std::int32_t x;
-                        std::memcpy(&x, q, 4);
-                        v = x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-                        std::uint32_t x;
-                        std::memcpy(&x, q, 4);
-                        v = a.normalized ? x / 4294967295.0 : x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-                        float x;
-                        std::memcpy(&x, q, 4);
-                        v = x;
-                        break;
-                    }
-                    case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-                        std::memcpy(&v, q, 8);
-                        break;
-                    }
-                    default:
-                        fail(where, what + ": unknown component type");
-                }
-                if (!std::isfinite(v)) fail(where, what + ": value is not finite");
-                values[i * static_cast<std::size_t>(components) + static_cast<std::size_t>(c)] = v;
-            }
-        }
-        return values;
-    }
 
     // ---- materials -------------------------------------------------------------------
 
@@ -338,16 +253,16 @@ struct Importer {
 
         const Mat3 linear(world);
         const Mat3 normalMatrix = glm::transpose(glm::inverse(linear));
-        const std::vector<double> positions = readAccessor(pos->second, 3, where + ".POSITION");
-        const std::size_t vertexCount = positions.size() / 3;
+        // Every accessor of the primitive is checked before any is read.
+        const std::size_t vertexCount = accessors.checkPrimitive(p, where);
+        const std::vector<double> positions =
+            accessors.readFloats(pos->second, {"POSITION", where});
         m.positions.reserve(vertexCount);
         for (std::size_t i = 0; i < vertexCount; ++i)
             m.positions.push_back(Vec3(
                 world * Vec4(positions[3 * i], positions[3 * i + 1], positions[3 * i + 2], 1.0)));
         if (auto it = p.attributes.find("NORMAL"); it != p.attributes.end()) {
-            const std::vector<double> normals = readAccessor(it->second, 3, where + ".NORMAL");
-            if (normals.size() != positions.size())
-                fail(where, "NORMAL and POSITION counts differ");
+            const std::vector<double> normals = accessors.readFloats(it->second, {"NORMAL", where});
             m.normals.reserve(vertexCount);
             for (std::size_t i = 0; i < vertexCount; ++i) {
                 Vec3 n =
@@ -357,25 +272,17 @@ struct Importer {
             }
         }
         if (auto it = p.attributes.find("TEXCOORD_0"); it != p.attributes.end()) {
-            const std::vector<double> uvs = readAccessor(it->second, 2, where + ".TEXCOORD_0");
-            if (uvs.size() / 2 != vertexCount) fail(where, "TEXCOORD_0 and POSITION counts differ");
+            const std::vector<double> uvs = accessors.readFloats(it->second, {"TEXCOORD_0", where});
             m.uvs.reserve(vertexCount);
             for (std::size_t i = 0; i < vertexCount; ++i)
                 m.uvs.push_back(Vec2(uvs[2 * i], uvs[2 * i + 1]));
         }
-        std::vector<std::uint64_t> indices;
+        std::vector<std::uint32_t> indices;
         if (p.indices >= 0) {
-            const std::vector<double> raw = readAccessor(p.indices, 1, where + ".indices");
-            indices.reserve(raw.size());
-            for (double v : raw) {
-                if (!(v >= 0.0 && v < static_cast<double>(vertexCount)))
-                    fail(where + ".indices", "index " + std::to_string(static_cast<long long>(v)) +
-                                                 " out of range (" + std::to_string(vertexCount) +
-                                                 " vertices)");
-                indices.push_back(static_cast<std::uint64_t>(v));
-            }
+            indices = accessors.readIndices(p.indices, {"indices", where}, vertexCount);
         } else {
-            for (std::size_t i = 0; i < vertexCount; ++i) indices.push_back(i);
+            for (std::size_t i = 0; i < vertexCount; ++i)
+                indices.push_back(static_cast<std::uint32_t>(i));
         }
         if (indices.size() % 3 != 0)
             warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) + ": " +
@@ -385,8 +292,7 @@ struct Importer {
         // so triangles stay counter-clockwise seen from outside.
         const bool mirrored = glm::determinant(linear) < 0.0;
         for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-            glm::uvec3 tri(static_cast<unsigned>(indices[t]), static_cast<unsigned>(indices[t + 1]),
-                           static_cast<unsigned>(indices[t + 2]));
+            glm::uvec3 tri(indices[t], indices[t + 1], indices[t + 2]);
             if (mirrored) std::swap(tri.y, tri.z);
             m.triangles.push_back(tri);
         }
@@ -559,21 +465,31 @@ struct Importer {
             "W/m^2 from above the camera) and an ambient light (Ia = 1)");
     }
 
-    void run() {
+    void run(std::string_view bytes, bool binary, const GltfImportOptions& options) {
+        const std::string_view json = binary ? gltf::glbJsonChunk(bytes, path) : bytes;
+        checkJsonNesting(json, path);  // tinygltf reads extras recursively
+        // URIs, data URIs and declared sizes are checked before tinygltf reads anything,
+        // and tinygltf opens files only through the guard.
+        gltf::ResourceGuard resources(path, json, options.allowExternalUris, bytes.size());
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(skipImage, nullptr);
+        loader.SetFsCallbacks(resources.callbacks());
         std::string err, gltfWarn;
-        const bool binary = lowercaseExtension(path) == ".glb";
-        const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &gltfWarn, path)
-                               : loader.LoadASCIIFromFile(&model, &err, &gltfWarn, path);
+        const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+        // Sizes below 4 GiB (checked) fit tinygltf's unsigned int.
+        const bool ok =
+            binary ? loader.LoadBinaryFromMemory(&model, &err, &gltfWarn, data,
+                                                 static_cast<unsigned int>(bytes.size()), "")
+                   : loader.LoadASCIIFromString(&model, &err, &gltfWarn, json.data(),
+                                                static_cast<unsigned int>(json.size()), "");
+        resources.throwIfRefused();
         if (!ok) {
-            std::ifstream probe(path);
-            const std::string what = trimmed(err.empty() ? gltfWarn : err);
+            const std::string what = clipped(trimmed(err.empty() ? gltfWarn : err));
             throw UserError(SourceLocation{path, "", 0, 0},
-                            std::string(probe ? "invalid glTF: " : "cannot open the glTF file: ") +
-                                (what.empty() ? "tinygltf gave no reason" : what));
+                            "invalid glTF: " + (what.empty() ? "tinygltf gave no reason" : what));
         }
-        if (!gltfWarn.empty()) warn("tinygltf: " + trimmed(gltfWarn));
+        if (!gltfWarn.empty()) warn("tinygltf: " + clipped(trimmed(gltfWarn)));
+        accessors.checkBufferViews();
         static const std::set<std::string> supported = {"KHR_lights_punctual", "KHR_materials_ior",
                                                         "KHR_materials_transmission"};
         for (const std::string& e : model.extensionsRequired)
@@ -613,10 +529,19 @@ bool isGltfPath(const std::string& path) {
     return ext == ".gltf" || ext == ".glb";
 }
 
-GltfImport importGltfScene(const std::string& path) {
-    Importer importer;
-    importer.path = path;
-    importer.run();
+GltfImport importGltfScene(const std::string& path, const GltfImportOptions& options) {
+    const std::string bytes = gltf::readGltfFile(path);
+    return importGltfFromMemory(bytes, path, lowercaseExtension(path) == ".glb", options);
+}
+
+GltfImport importGltfFromMemory(std::string_view bytes, const std::string& name, bool binary,
+                                const GltfImportOptions& options) {
+    if (bytes.size() >= kMaxGltfBytes)
+        throw UserError(SourceLocation{name, "", 0, 0},
+                        "the glTF data is " + std::to_string(bytes.size()) +
+                            " bytes, more than snell's limit of " + gltf::limitText());
+    Importer importer(name);
+    importer.run(bytes, binary, options);
     return std::move(importer.out);
 }
 

@@ -19,7 +19,7 @@ namespace snell::cli {
 namespace {
 
 struct FilterArgs {
-    std::string scene;
+    SceneInput scene;
     std::string output = "filters.png";
     std::string mode = "whitted";
     std::vector<int> zoom;  // x, y, size of the inset's source square, panel pixels
@@ -113,7 +113,7 @@ Command addCompareFiltersCommand(CLI::App& app) {
         "compare-filters",
         "The texture filters side by side: point | bilinear | footprint | trilinear | EWA, "
         "labelled with their times, each with a magnified inset");
-    sub->add_option("scene", args->scene, "Scene file with textures")->required();
+    addSceneArgument(sub, args->scene);
     sub->add_option("-o,--output", args->output, "Figure (.png or .exr)")->capture_default_str();
     addSizeOptions(sub, args->width, args->height, "Panel", false);
     addThreadsOption(sub, args->threads);

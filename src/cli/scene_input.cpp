@@ -22,10 +22,6 @@ Scene loadSceneOrDefault(const SceneInput& input) {
     return loadScene(path);
 }
 
-Scene loadSceneOrDefault(const std::string& path) {
-    return loadSceneOrDefault(SceneInput{path});
-}
-
 void addSceneArgument(CLI::App* command, SceneInput& scene) {
     command->add_option(
         "scene", scene.path,

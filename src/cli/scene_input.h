@@ -17,8 +17,6 @@ struct SceneInput {
 
 // Loads `input.path`, or the default scene when it is empty.
 Scene loadSceneOrDefault(const SceneInput& input);
-// The same for a command with its own SCENE positional: glTF URIs stay in the folder.
-Scene loadSceneOrDefault(const std::string& path);
 
 // The optional SCENE positional and --allow-external-uris.
 void addSceneArgument(CLI::App* command, SceneInput& scene);

@@ -14,6 +14,8 @@ template <class... Ts>
 struct Overloaded : Ts... {
     using Ts::operator()...;
 };
+template <class... Ts>
+Overloaded(Ts...) -> Overloaded<Ts...>;  // clang 14 has no aggregate deduction yet
 
 // Which side of the surface (by the geometric normal) a direction leaves on.
 bool outward(const Vec3& w, const Vec3& ng) {

@@ -1,7 +1,7 @@
 // The piecewise-constant 2D distribution and the lat-long environment distribution
 // (sampling/distribution2d.h): closed forms for the inverse-CDF warp, the mapping of
-// issue 9, the normalisation over uv and over the sphere, and chi-square tests of both
-// samplers (suite Distribution2DStat: label `stat`).
+// docs/scene-format.md ("environment"), the normalisation over uv and over the sphere, and
+// chi-square tests of both samplers (suite Distribution2DStat: label `stat`).
 #include "snell/sampling/distribution2d.h"
 
 #include <gtest/gtest.h>
@@ -80,7 +80,7 @@ TEST(Distribution2D, PdfIntegratesToOneAndZeroWeightsAreUniform) {
     EXPECT_EQ(toString(zero), "Distribution2D 4x3");
 }
 
-TEST(Distribution2D, LatLongMappingIsIssue9s) {
+TEST(Distribution2D, LatLongMappingIsTheSceneFormats) {
     // u = 0.5 + atan2(d.x, -d.z) / (2 pi), v = 1 - acos(d.y) / pi.
     const auto uvOf = [](const Vec3& d) { return latLongUvFromDirection(d); };
     EXPECT_NEAR(uvOf(Vec3(0, 0, -1)).x, 0.5, 1e-15);  // the image centre looks along -z

@@ -9,7 +9,7 @@
 // (1 - (r+1)/H, 1 - r/H]. So a sampled uv has u in [0, 1) and v in (0, 1], and the cell it
 // falls in is the texel of the same (column, row) under point filtering.
 //
-// Lat-long mapping (issue 9), for a unit direction d:
+// Lat-long mapping (docs/scene-format.md, "environment"), for a unit direction d:
 //   u = 0.5 + atan2(d.x, -d.z) / (2 pi)       (the image centre, u = 0.5, looks along -z)
 //   theta = acos(d.y), row fraction from the top = theta / pi, so v = 1 - theta / pi
 // (the top row is +y). dOmega = sin(theta) dtheta dphi = 2 pi^2 sin(theta) du dv, hence

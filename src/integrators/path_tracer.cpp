@@ -62,14 +62,9 @@ Color PathTracer::environmentLight(const ShadingPoint& point, const Bsdf& bsdf, 
     c.sample.delta = false;
     c.sample.pdf = s.pdf;
     const Vec3& wi = c.sample.wi;
-    // The side rule of shading/direct_light.h.
-    if (transmitsDiffusely(bsdf)) {
-        c.side =
-            (glm::dot(wi, point.ng) > 0.0) == point.front ? ShadowSide::Viewer : ShadowSide::Far;
-    } else if (glm::dot(wi, point.shadingNormal()) <= 0.0 ||
-               (!point.smooth && glm::dot(wi, point.sideNormal()) <= 0.0)) {
-        return Color(0.0);
-    }
+    const auto side = shadowSide(point, bsdf, wi);
+    if (!side) return Color(0.0);
+    c.side = *side;
     const Color f = evalBsdf(bsdf, point, wo, wi);
     if (!(maxComponent(f) > 0.0)) return Color(0.0);
     context.counts.add(RayKind::Shadow);

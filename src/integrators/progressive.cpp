@@ -111,11 +111,7 @@ Color renderPixelSample(const PathTracer& tracer, const PinholeCamera& camera, i
         static_cast<std::uint64_t>(x);
     SampleStream stream(seed, pixel, sampleIndex);
     const double fx = x + stream.next(), fy = y + stream.next();
-    const PixelCorners corners =
-        tracer.footprints()
-            ? pixelCorners(camera.position, x, y,
-                           [&](double cx, double cy) { return camera.rayDirection(cx, cy); })
-            : PixelCorners{};
+    const PixelCorners corners = tracer.footprints() ? pixelCorners(camera, x, y) : PixelCorners{};
     return tracer.radiance(camera.position, camera.rayDirection(fx, fy), stream, context, corners);
 }
 

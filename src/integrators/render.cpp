@@ -67,11 +67,7 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                 int kept = 0;
                 // The pixel's corner rays, when a texture filter reads the footprint.
                 const PixelCorners corners =
-                    plan.footprints ? pixelCorners(camera.position, x, y,
-                                                   [&](double fx, double fy) {
-                                                       return camera.rayDirection(fx, fy);
-                                                   })
-                                    : PixelCorners{};
+                    plan.footprints ? pixelCorners(camera, x, y) : PixelCorners{};
                 for (int s = 0; s < spp; ++s) {
                     const Vec2 film = pixelSamplePosition(x, y, s, spp, options.seed, width);
                     const Color L = integrator.radiance(

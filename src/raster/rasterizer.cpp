@@ -337,9 +337,7 @@ void fragmentSurfaceFrame(const FrameSetup& frame, const RasterMesh& mesh, int t
     }
     triangleSurfaceFrame(t, triangleBarycentric(t.positions, point.p), point.ng, point);
     if (!frame.footprints) return;
-    const PixelCorners corners = pixelCorners(
-        frame.eye, x, y, [&](double fx, double fy) { return frame.camera.rayDirection(fx, fy); });
-    point.footprint = uvFootprint(hitTangentPlane(corners, point), point);
+    point.footprint = uvFootprint(hitTangentPlane(pixelCorners(frame.camera, x, y), point), point);
 }
 
 template <typename Visibility>
@@ -433,11 +431,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
             result.image.set(x, y,
                              scene.environment
                                  ? escapedRadiance(scene, camera.rayDirection(x + 0.5, y + 0.5),
-                                                   pixelCorners(camera.position, x, y,
-                                                                [&](double fx, double fy) {
-                                                                    return camera.rayDirection(fx,
-                                                                                               fy);
-                                                                }))
+                                                   pixelCorners(camera, x, y))
                                  : scene.background);
     std::vector<PipelineStats> bandStats(static_cast<std::size_t>(bandCount));
 

@@ -29,6 +29,17 @@ Vec3 cornerNormal(const ShadingPoint& point, const Vec3& hit, const Vec3& side) 
 
 }  // namespace
 
+PixelCorners pixelCorners(const PinholeCamera& camera, int x, int y) {
+    PixelCorners c;
+    const double fx[4] = {0.0, 1.0, 1.0, 0.0}, fy[4] = {0.0, 0.0, 1.0, 1.0};
+    for (std::size_t k = 0; k < 4; ++k) {
+        c.origins[k] = camera.position;
+        c.directions[k] = camera.rayDirection(x + fx[k], y + fy[k]);
+    }
+    c.valid = true;
+    return c;
+}
+
 CornerHits hitTangentPlane(const PixelCorners& corners, const ShadingPoint& point) {
     CornerHits hits;
     if (!corners.valid) return hits;

@@ -34,24 +34,30 @@ struct LightContribution {
 
 // One light's contribution at `point` toward wo before visibility, or nullopt when the light
 // does not reach the point, the side rule excludes it or the BSDF gives it no weight.
+// The side rule (above) for light arriving from wi: the side its shadow ray leaves from,
+// or nullopt when it cannot reach the viewer through this BSDF. For the transmitting
+// lobes evalBsdf also checks the shading frame against the geometric side.
+inline std::optional<ShadowSide> shadowSide(const ShadingPoint& point, const Bsdf& bsdf,
+                                            const Vec3& wi) {
+    if (transmitsDiffusely(bsdf))
+        return (glm::dot(wi, point.ng) > 0.0) == point.front ? ShadowSide::Viewer : ShadowSide::Far;
+    if (glm::dot(wi, point.shadingNormal()) <= 0.0) return std::nullopt;
+    if (!point.smooth && glm::dot(wi, point.sideNormal()) <= 0.0) return std::nullopt;
+    return ShadowSide::Viewer;
+}
+
 // Inline: it runs for every light at every shaded point.
 inline std::optional<LightContribution> unshadowedLight(const Light& light,
-                                                        const ShadingPoint& point,
-                                                        const Bsdf& bsdf, const Vec3& wo,
-                                                        const Vec2& u = Vec2(0.5)) {
+                                                        const ShadingPoint& point, const Bsdf& bsdf,
+                                                        const Vec3& wo, const Vec2& u = Vec2(0.5)) {
     const auto sample = sampleLi(light, point.p, u);
     if (!sample) return std::nullopt;
+    const Vec3& wi = sample->wi;
+    const auto side = shadowSide(point, bsdf, wi);
+    if (!side) return std::nullopt;
     LightContribution c;
     c.sample = *sample;
-    const Vec3& wi = sample->wi;
-    if (transmitsDiffusely(bsdf)) {
-        // evalBsdf checks the shading frame against the geometric side.
-        c.side = (glm::dot(wi, point.ng) > 0.0) == point.front ? ShadowSide::Viewer
-                                                                : ShadowSide::Far;
-    } else {
-        if (glm::dot(wi, point.shadingNormal()) <= 0.0) return std::nullopt;
-        if (!point.smooth && glm::dot(wi, point.sideNormal()) <= 0.0) return std::nullopt;
-    }
+    c.side = *side;
     const Color f = evalBsdf(bsdf, point, wo, wi);
     if (!(maxComponent(f) > 0.0)) return std::nullopt;
     c.value = f * sample->incident;

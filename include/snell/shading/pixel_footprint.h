@@ -12,6 +12,7 @@
 // through the triangle's plane), first-order on curved surfaces.
 #include <array>
 
+#include "snell/camera/camera.h"
 #include "snell/shading/shading_point.h"
 
 namespace snell {
@@ -22,19 +23,9 @@ struct PixelCorners {
     bool valid = false;
 };
 
-// The corners of pixel (x, y) of a pinhole at `eye`, `directionAt(fx, fy)` giving the ray
-// direction through film point (fx, fy): (x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1).
-template <typename DirectionAt>
-PixelCorners pixelCorners(const Vec3& eye, int x, int y, DirectionAt&& directionAt) {
-    PixelCorners c;
-    const double fx[4] = {0.0, 1.0, 1.0, 0.0}, fy[4] = {0.0, 0.0, 1.0, 1.0};
-    for (int k = 0; k < 4; ++k) {
-        c.origins[static_cast<std::size_t>(k)] = eye;
-        c.directions[static_cast<std::size_t>(k)] = directionAt(x + fx[k], y + fy[k]);
-    }
-    c.valid = true;
-    return c;
-}
+// The corner rays of pixel (x, y): through film points (x, y), (x + 1, y), (x + 1, y + 1),
+// (x, y + 1) of the camera, the pixel's own corners whatever sample is taken inside it.
+PixelCorners pixelCorners(const PinholeCamera& camera, int x, int y);
 
 // The corner rays' hits on the tangent plane of `point` (invalid where a corner ray misses
 // it: parallel, or behind its origin).

@@ -74,8 +74,9 @@ PathTracer::PathTracer(const Scene& scene, const Accel& accel, const PathOptions
 Color PathTracer::misLight(const LightSample& sample, const ShadingPoint& point, const Bsdf& bsdf,
                            const Vec3& wo, const ShadowOrigins& origins, PathContext& context,
                            bool weighted) const {
+    if (blockedByItself(point, sample.wi, sample.distance)) return Color(0.0);  // cheaper first
     const auto c = lightContribution(sample, point, bsdf, wo);
-    if (!c || blockedByItself(point, sample.wi, sample.distance)) return Color(0.0);
+    if (!c) return Color(0.0);
     const Vec3 origin = origins(*c);
     const Color T = shadowTransmittance(origin, sample.wi, origins.reach(*c, origin), context);
     if (!(maxComponent(T) > 0.0)) return Color(0.0);
@@ -83,9 +84,25 @@ Color PathTracer::misLight(const LightSample& sample, const ShadingPoint& point,
     return T * c->value * powerHeuristic(sample.pdf, pdfBsdf(bsdf, point, wo, sample.wi));
 }
 
+namespace {
+
+// The object a shading point lies on when it is closed, convex and opaque (a sphere or box
+// whose material lets no light through its surface), else nullptr.
+const Object* closedOpaqueObject(const Scene& scene, const ShadingPoint& point) {
+    const Object& object = scene.objects[static_cast<std::size_t>(point.object)];
+    if (object.shape != ShapeType::Sphere && object.shape != ShapeType::Box) return nullptr;
+    if (scene.materials[static_cast<std::size_t>(object.material)].partlyTransparent())
+        return nullptr;
+    return &object;
+}
+
+}  // namespace
+
 bool PathTracer::blockedByItself(const ShadingPoint& point, const Vec3& wi, double distance) const {
     if (!(glm::dot(wi, point.ng) < 0.0)) return false;  // leaves the object: trace it
-    const Object& object = scene_.objects[static_cast<std::size_t>(point.object)];
+    const Object* closed = closedOpaqueObject(scene_, point);
+    if (!closed) return false;
+    const Object& object = *closed;
     double exit = kInfinity;  // from point.p along wi to where the ray leaves the object
     switch (object.shape) {
         case ShapeType::Sphere:  // the chord 2 r cos(theta) from a point on the sphere
@@ -103,11 +120,49 @@ bool PathTracer::blockedByItself(const ShadingPoint& point, const Vec3& wi, doub
         }
         case ShapeType::Quad:
         case ShapeType::Mesh:
-            return false;  // not known to be closed and convex
+            return false;  // not known to be closed and convex (closedOpaqueObject)
     }
     // A light beyond the exit (with a margin for the point's rounding) is blocked by the
     // object's own far side; a light inside the object is left to the shadow ray.
     return exit * (1.0 + 1e-6) + 1e-9 < distance;
+}
+
+bool PathTracer::emitterBehindItself(const ShadingPoint& point,
+                                     const AreaLightSampler& light) const {
+    if (light.light().object == point.object) return false;
+    const Object* object = closedOpaqueObject(scene_, point);
+    if (!object) return false;
+    const Vec3 centre = 0.5 * (light.boundsMin() + light.boundsMax());
+    const Vec3 half = 0.5 * (light.boundsMax() - light.boundsMin());
+    // Every emitter point q has dot(q - p, ng) < 0, so wi enters the object (blockedByItself):
+    // the largest dot over the emitter's box is dot(centre - p, ng) + dot(half, |ng|).
+    if (!(glm::dot(centre - point.p, point.ng) + glm::dot(half, glm::abs(point.ng)) < 0.0))
+        return false;
+    // And every q lies outside the object, so beyond its far side. The margin, 1e-3 of a bound
+    // on |q - p|, exceeds the gap by which a shadow ray stops short of the emitter (1e-4 of
+    // the distance, area_light.cpp), so this is what tracing the ray would find.
+    const double objectSize = object->shape == ShapeType::Sphere
+                                  ? object->sphere.radius
+                                  : glm::length(object->box.halfExtents);
+    const Vec3 objectCentre =
+        object->shape == ShapeType::Sphere ? object->sphere.center : object->box.center;
+    const double margin =
+        1e-3 * (glm::length(half) + glm::length(centre - objectCentre) + objectSize);
+    if (object->shape == ShapeType::Sphere) {  // the emitter's box misses the ball
+        const Vec3 nearest = glm::clamp(objectCentre, light.boundsMin(), light.boundsMax());
+        return glm::length(nearest - objectCentre) > object->sphere.radius + margin;
+    }
+    // A box: some face plane has the whole emitter box beyond it.
+    const Box& box = object->box;
+    for (int axis = 0; axis < 3; ++axis) {
+        const Vec3 a = box.axes[axis];
+        const double offset = glm::dot(centre - box.center, a);
+        const double reach = glm::dot(half, glm::abs(a));
+        if (offset - reach > box.halfExtents[axis] + margin ||
+            offset + reach < -box.halfExtents[axis] - margin)
+            return true;
+    }
+    return false;
 }
 
 Color PathTracer::areaLights(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
@@ -115,8 +170,9 @@ Color PathTracer::areaLights(const ShadingPoint& point, const Bsdf& bsdf, const 
                              PathContext& context) const {
     const double uChoice = stream.next(), u0 = stream.next(), u1 = stream.next();
     const int chosen = areaLightChoice_->sample({uChoice, 0.5}).column;
-    auto sample = sampleLi(areaLights_[static_cast<std::size_t>(chosen)], scene_, shading_, point.p,
-                           {u0, u1});
+    const AreaLightSampler& light = areaLights_[static_cast<std::size_t>(chosen)];
+    if (emitterBehindItself(point, light)) return Color(0.0);
+    auto sample = sampleLi(light, scene_, shading_, point.p, {u0, u1});
     if (!sample) return Color(0.0);
     sample->pdf *= areaLightChoice_->cellProbability(chosen, 0);
     return misLight(*sample, point, bsdf, wo, origins, context,

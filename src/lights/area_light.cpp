@@ -76,11 +76,19 @@ AreaLightSampler::AreaLightSampler(const Scene& scene, const AreaLight& light)
         case ShapeType::Sphere:
             area_ = 4.0 * kPi * object_.sphere.radius * object_.sphere.radius;
             centroid_ = object_.sphere.center;
+            boundsMin_ = centroid_ - Vec3(object_.sphere.radius);
+            boundsMax_ = centroid_ + Vec3(object_.sphere.radius);
             return;
         case ShapeType::Quad: {
             const Quad& q = object_.quad;
             area_ = glm::length(glm::cross(q.edgeU, q.edgeV));
             centroid_ = q.corner + 0.5 * (q.edgeU + q.edgeV);
+            boundsMin_ = boundsMax_ = q.corner;
+            for (const Vec3& p :
+                 {q.corner + q.edgeU, q.corner + q.edgeV, q.corner + q.edgeU + q.edgeV}) {
+                boundsMin_ = glm::min(boundsMin_, p);
+                boundsMax_ = glm::max(boundsMax_, p);
+            }
             return;
         }
         case ShapeType::Box:
@@ -103,6 +111,12 @@ AreaLightSampler::AreaLightSampler(const Scene& scene, const AreaLight& light)
     }
     SNELL_CHECK(!areas.empty());
     if (area_ > 0.0) centroid_ /= area_;
+    boundsMin_ = boundsMax_ = triangles_.positions[triangles_.triangles.front().x];
+    for (const glm::uvec3& t : triangles_.triangles)
+        for (int k = 0; k < 3; ++k) {
+            boundsMin_ = glm::min(boundsMin_, triangles_.positions[t[k]]);
+            boundsMax_ = glm::max(boundsMax_, triangles_.positions[t[k]]);
+        }
     const int count = static_cast<int>(areas.size());
     byArea_.emplace(std::move(areas), count, 1);
 }

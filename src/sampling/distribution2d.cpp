@@ -12,14 +12,28 @@ namespace {
 
 // The index i with cdf[i] <= u < cdf[i + 1] among the intervals of positive length, and the
 // position of u within it in [0, 1). cdf runs from 0 to 1 (cdf.back() == 1).
-int sampleCdf(const double* cdf, int count, double u, double& offset) {
-    // upper_bound skips intervals of zero length: it finds the first cdf value > u.
-    const double* above = std::upper_bound(cdf + 1, cdf + count + 1, u);
-    const int index = std::clamp(static_cast<int>(above - cdf) - 1, 0, count - 1);
+int sampleCdf(const double* cdf, const int* guide, int count, double u, double& offset) {
+    // The first cdf value > u (intervals of zero length are skipped), found from the guide
+    // table's start for u's bucket (Chen and Asau 1974): the same index a binary search
+    // gives, in O(1) expected steps. The backward step covers u * count rounding up.
+    const double bucket = u * count;
+    int index = guide[bucket >= 0.0 && bucket < count ? static_cast<int>(bucket) : 0];
+    while (index > 0 && cdf[index] > u) --index;
+    while (index < count - 1 && !(cdf[index + 1] > u)) ++index;
     const double width = cdf[index + 1] - cdf[index];
     offset = width > 0.0 ? (u - cdf[index]) / width : 0.0;
     offset = std::clamp(offset, 0.0, std::nextafter(1.0, 0.0));
     return index;
+}
+
+// guide[k]: the interval in which u = k / count falls, the search's start for u in
+// [k / count, (k + 1) / count).
+void buildGuide(const double* cdf, int count, int* guide) {
+    for (int k = 0; k < count; ++k) {
+        const double u = static_cast<double>(k) / count;
+        const double* above = std::upper_bound(cdf + 1, cdf + count + 1, u);
+        guide[k] = std::clamp(static_cast<int>(above - cdf) - 1, 0, count - 1);
+    }
 }
 
 // cdf[0] = 0, cdf[i] = (w_0 + ... + w_{i-1}) / sum; all equal steps when the sum is 0.
@@ -56,14 +70,21 @@ Distribution2D::Distribution2D(std::vector<double> weights, int width, int heigh
         rowWeights_[r] = sum;
     }
     buildCdf(rowWeights_.data(), height, marginalCdf_.data());
+    conditionalGuide_.resize(static_cast<std::size_t>(width) * height);
+    for (int r = 0; r < height; ++r)
+        buildGuide(&conditionalCdf_[static_cast<std::size_t>(r) * (width + 1)], width,
+                   &conditionalGuide_[static_cast<std::size_t>(r) * width]);
+    marginalGuide_.resize(height);
+    buildGuide(marginalCdf_.data(), height, marginalGuide_.data());
 }
 
 Distribution2DSample Distribution2D::sample(const Vec2& u) const {
     Distribution2DSample s;
     double rowOffset, columnOffset;
-    s.row = sampleCdf(marginalCdf_.data(), height_, u.y, rowOffset);
-    s.column = sampleCdf(&conditionalCdf_[static_cast<std::size_t>(s.row) * (width_ + 1)], width_,
-                         u.x, columnOffset);
+    s.row = sampleCdf(marginalCdf_.data(), marginalGuide_.data(), height_, u.y, rowOffset);
+    s.column = sampleCdf(&conditionalCdf_[static_cast<std::size_t>(s.row) * (width_ + 1)],
+                         &conditionalGuide_[static_cast<std::size_t>(s.row) * width_], width_, u.x,
+                         columnOffset);
     const double rowFraction = (s.row + rowOffset) / height_;  // from the top
     s.uv = Vec2((s.column + columnOffset) / width_, 1.0 - rowFraction);
     s.pdf = cellProbability(s.column, s.row) * width_ * height_;

@@ -113,6 +113,11 @@ class PathTracer {
     // surface blocks shadow rays here, glass included). At a glass ball's front face this
     // spares the shadow rays toward everything behind the ball.
     bool blockedByItself(const ShadingPoint& point, const Vec3& wi, double distance) const;
+    // The same for every point of an emitter at once: the emitter's bounding box lies wholly
+    // outside the sphere or box of `point` and behind its tangent plane, so each of its
+    // points is reached only through the object. The light sample is then not drawn at all
+    // (its contribution would be 0).
+    bool emitterBehindItself(const ShadingPoint& point, const AreaLightSampler& light) const;
     // The MIS weight of emission found by a path whose last BSDF sample (density scatterPdf,
     // 0 after a delta lobe) left `from` and hit `hit`.
     double emitterHitWeight(const SurfaceHit& hit, const Vec3& from, double scatterPdf) const;
@@ -134,7 +139,7 @@ class PathTracer {
     std::vector<AreaLightSampler> areaLights_;       // every emitter (lights/area_light.h)
     std::optional<Distribution2D> areaLightChoice_;  // one row: an emitter by its power
     std::vector<int> areaLightOf_;                   // per object: its index in areaLights_, or -1
-    CoincidentSurfaces layers_;  // decal priorities and opacity
+    CoincidentSurfaces layers_;                      // decal priorities and opacity
 };
 
 }  // namespace snell

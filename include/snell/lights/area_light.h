@@ -56,6 +56,9 @@ class AreaLightSampler {
     double area() const { return area_; }  // m^2
     // The area-weighted centre of the emitter's surface (the rasterizer's point light).
     Vec3 centroid() const { return centroid_; }
+    // The axis-aligned box that holds the whole emitter (world space, metres).
+    const Vec3& boundsMin() const { return boundsMin_; }
+    const Vec3& boundsMax() const { return boundsMax_; }
 
   private:
     Vec3 onTriangle(int triangle, const Vec2& u, Vec2& barycentric) const;
@@ -64,6 +67,7 @@ class AreaLightSampler {
     AreaLight light_;
     double area_ = 0.0;
     Vec3 centroid_{0.0};
+    Vec3 boundsMin_{0.0}, boundsMax_{0.0};
     Mesh triangles_;  // boxes and meshes: the triangles sampled (a box's 12, in face order)
     std::optional<Distribution2D> byArea_;  // one row: a triangle in proportion to its area
 };

@@ -53,6 +53,8 @@ class Distribution2D {
     std::vector<double> conditionalCdf_;  // per row: width + 1 values from 0 to 1
     std::vector<double> rowWeights_;      // sum of each row
     std::vector<double> marginalCdf_;     // height + 1 values from 0 to 1
+    std::vector<int> conditionalGuide_;   // per row: width search starts (sampleCdf)
+    std::vector<int> marginalGuide_;      // height search starts
     double total_ = 0.0;
 };
 

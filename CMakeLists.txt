@@ -86,6 +86,7 @@ add_dependencies(snell_tests snell)
 #   validate  the refraction validation sweep and the thick-plate closed forms and tracers it is
 #             checked with (tests/refraction_validation_test.cpp, tests/plate_test.cpp)
 #   cli       runs the snell binary
+#   slurm     submits to a running Slurm (only `ctest --preset slurm`, tools/slurm_test.sh)
 # and `slow` as well when it takes more than 5 s under `ctest --preset release`.
 # Patterns are --gtest_filter patterns on GoogleTest names. Each gtest_discover_tests call
 # discovers one label's tests, so the patterns of stat, validate and cli must not overlap.
@@ -103,11 +104,15 @@ set(SNELL_STAT_TESTS
     PathTracer.RoughnessToZeroConvergesToSmoothGlass
     PathTracer.SmoothGlassAgreesWithWhitted)
 set(SNELL_VALIDATE_TESTS RefractionValidation.* Plate*)
+# `slurm`: submits to a running Slurm (tests/slurm_farm_test.cpp); not in the release or
+# debug-asan test presets, run by tools/slurm_test.sh (`ctest --preset slurm`) after it has
+# started a single-node cluster.
+set(SNELL_SLURM_TESTS SlurmFarm.*)
 set(SNELL_CLI_TESTS
     CliTest.* MergeCli.* ProgressiveCli.* FiguresCli.* GltfLoader.CliRendersAGltfFileAndPrintsWarnings
     ImageFile.SnellLoadsOpenImageIoOnlyForTheFormatsThatNeedIt
     GltfScene.ListCamerasAndChooseOneOnTheCommandLine
-    Signals/InterruptCli.* FaultCli.* HonestOutputCli.*)
+    Signals/InterruptCli.* FaultCli.* HonestOutputCli.* FarmCli.*)
 # ctest names of the tests that also get `slow`.
 set(SNELL_SLOW_TESTS
     MergeCli.OverlappingMissingAndForeignRangesAreRejected
@@ -119,13 +124,14 @@ include(GoogleTest)
 list(JOIN SNELL_STAT_TESTS ":" stat_filter)
 list(JOIN SNELL_VALIDATE_TESTS ":" validate_filter)
 list(JOIN SNELL_CLI_TESTS ":" cli_filter)
+list(JOIN SNELL_SLURM_TESTS ":" slurm_filter)
 # Unit: everything else. NO_PRETTY_VALUES: for a parameterised suite with named instances
 # (Lights/RasterShadow .../spot) CMake 3.25 would otherwise keep GoogleTest's
 # "# GetParam() = <bytes>" comment, with pointer values, in the ctest name.
 gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-    TEST_FILTER "*-${stat_filter}:${validate_filter}:${cli_filter}"
+    TEST_FILTER "*-${stat_filter}:${validate_filter}:${cli_filter}:${slurm_filter}"
     TEST_LIST snell_tests_unit PROPERTIES LABELS unit)
-foreach(label IN ITEMS stat validate cli)
+foreach(label IN ITEMS stat validate cli slurm)
     gtest_discover_tests(snell_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "${${label}_filter}"
         TEST_LIST snell_tests_${label} PROPERTIES LABELS ${label})
 endforeach()
@@ -134,7 +140,7 @@ endforeach()
 # warns when a slow name is unknown or a test was discovered by two calls.
 file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/snell_tests_slow_labels.cmake" CONTENT [=[
 set(slow "@SNELL_SLOW_TESTS@")
-foreach(label IN ITEMS unit stat validate cli)
+foreach(label IN ITEMS unit stat validate cli slurm)
     foreach(name IN LISTS snell_tests_${label})
         list(FIND slow "${name}" index)
         if(NOT index EQUAL -1)
@@ -146,7 +152,8 @@ endforeach()
 if(slow)
     message(WARNING "SNELL_SLOW_TESTS names tests that do not exist: ${slow}")
 endif()
-set(all ${snell_tests_unit} ${snell_tests_stat} ${snell_tests_validate} ${snell_tests_cli})
+set(all ${snell_tests_unit} ${snell_tests_stat} ${snell_tests_validate} ${snell_tests_cli}
+    ${snell_tests_slurm})
 list(LENGTH all discovered)
 list(REMOVE_DUPLICATES all)
 list(LENGTH all distinct)

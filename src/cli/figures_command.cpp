@@ -15,6 +15,7 @@
 #include "figure_table.h"
 #include "scene_input.h"
 #include "snell/core/error.h"
+#include "snell/core/text_file.h"
 
 namespace snell::cli {
 
@@ -30,29 +31,6 @@ struct FiguresArgs {
     int threads = 0;
     std::string scenes = SNELL_FIGURE_SCENES;
 };
-
-// Writes `text` to a temporary file beside `path` and renames it into place.
-void writeTextFile(const std::string& path, const std::string& text) {
-    const std::string temporary = path + ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary);
-        out << text;
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            fs::remove(temporary, ignored);
-            throw UserError(SourceLocation{path, "", 0, 0}, "cannot write the file");
-        }
-    }
-    std::error_code error;
-    fs::rename(temporary, path, error);
-    if (error) {
-        std::error_code ignored;
-        fs::remove(temporary, ignored);
-        throw UserError(SourceLocation{path, "", 0, 0},
-                        "cannot rename into place: " + error.message());
-    }
-}
 
 std::string htmlEscape(const std::string& text) {
     std::string out;

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     add(snell::cli::addCompareFiltersCommand);
     add(snell::cli::addValidateCommand);
     add(snell::cli::addFiguresCommand);
+    add(snell::cli::addFarmCommand);
     try {
         app.parse(argc, argv);
         for (auto& [sub, command] : commands)

@@ -3,6 +3,7 @@
 //              ...
 //              [--mode mc] [--time-limit S] [--target-error E] [--adaptive] [--sample-range A:B]
 //              [--log FILE.csv] [--reference REF.exr]
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -44,7 +45,24 @@ struct RenderArgs {
     DisplayTransform display;   // --exposure, --tonemap: PNG only
     bool listCameras = false;   // --list-cameras: print the scene's cameras, render nothing
     std::string memoryLimit;    // --memory-limit: empty for the available memory
+    bool timings = false;       // --timings: one line of where the time went
 };
+
+// Seconds since `start` on the steady clock.
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// --timings: where a render's time went, one line on stderr (docs/scale-out.md measures the
+// parts of a farm render with it; the process start-up before main is not in it).
+void printTimings(const RenderArgs& args, double sceneLoad, double bvh, double render,
+                  double write) {
+    if (!args.timings) return;
+    std::fprintf(stderr,
+                 "timings: scene load %.3f s, BVH %.3f s, render %.3f s, write %.3f s, total %.3f "
+                 "s\n",
+                 sceneLoad, bvh, render, write, sceneLoad + bvh + render + write);
+}
 
 // The memory check before the renderer allocates (scene/memory_estimate.h).
 void checkMemoryFor(const RenderArgs& args, const Scene& scene, Renderer renderer) {
@@ -65,7 +83,7 @@ void printLimitations(const Scene& scene, Renderer renderer) {
         std::fprintf(stderr, "snell: %s: %s\n", toString(renderer), note.c_str());
 }
 
-int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
+int runMonteCarloRender(const RenderArgs& args, const Scene& scene, double sceneLoadSeconds) {
     printLimitations(scene, Renderer::MonteCarlo);
     checkMemoryFor(args, scene, Renderer::MonteCarlo);
     ProgressiveOptions options;
@@ -147,6 +165,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
                              std::to_string(last.spp) + " spp",
                          metadata);
     const bool exr = lowercaseExtension(args.output) == ".exr";
+    const auto writeStart = std::chrono::steady_clock::now();
     if (exr) {
         recordDisplayTransform(args.display, false, metadata);
         writeFilm(args.output, result.film, metadata);  // with the statistics channels, mergeable
@@ -155,6 +174,8 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
             throw UserError("--sample-range needs an .exr output (snell merge reads it)");
         writeRender(args.output, result.film.image(), args.display, metadata);
     }
+    printTimings(args, sceneLoadSeconds, accel.stats().buildSeconds, result.seconds,
+                 secondsSince(writeStart));
     const RayCounts& c = result.counts;
     std::fprintf(
         stderr,
@@ -179,7 +200,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     return interrupt.exitStatus();
 }
 
-int runRasterRender(const RenderArgs& args, Scene& scene) {
+int runRasterRender(const RenderArgs& args, Scene& scene, double sceneLoadSeconds) {
     RasterOptions options = args.raster;
     options.threads = args.threads;
     printLimitations(scene, Renderer::Raster);
@@ -189,8 +210,11 @@ int runRasterRender(const RenderArgs& args, Scene& scene) {
     ImageMetadata metadata;
     if (interrupt.interrupted())
         noteInterruption(interrupt, "arrived during the frame, which was finished", metadata);
+    const auto writeStart = std::chrono::steady_clock::now();
     writeRender(args.output, result.image, args.display, metadata);
     const RasterStats& s = result.stats;
+    printTimings(args, sceneLoadSeconds, 0.0, s.tessellateSeconds + s.frameSeconds(),
+                 secondsSince(writeStart));
     std::fprintf(stderr,
                  "wrote %s (%dx%d, raster, %s shading, %s interpolation): %.3f s (tessellation "
                  "%.3f s, %d shadow views %.3f s, draw %.3f s), %lld triangles (%lld culled, "
@@ -207,7 +231,9 @@ int runRasterRender(const RenderArgs& args, Scene& scene) {
 }
 
 int runRender(const RenderArgs& args) {
+    const auto loadStart = std::chrono::steady_clock::now();
     Scene scene = loadSceneOrDefault(args.scene);
+    const double sceneLoadSeconds = secondsSince(loadStart);
     if (args.listCameras) {
         printCameras(std::cout, scene);
         return 0;
@@ -217,7 +243,7 @@ int runRender(const RenderArgs& args) {
     if (args.spp > 0) scene.camera.samplesPerPixel = args.spp;
     applyTextureFilter(scene, args.textureFilter);
     checkWritableImagePath(args.output);  // fail before rendering, not after
-    if (args.mode == "raster") return runRasterRender(args, scene);  // no plan stages, no BVH
+    if (args.mode == "raster") return runRasterRender(args, scene, sceneLoadSeconds);  // no plan stages, no BVH
 
     const Plan plan = makePlan(scene);
     const bool monteCarlo = args.mode == "mc" || (!args.modeGiven && plan.monteCarlo);
@@ -230,7 +256,7 @@ int runRender(const RenderArgs& args) {
                         (monteCarlo ? "Monte Carlo" : "Whitted") +
                         " renderer traces the scene's own geometry, normals and shadow rays");
     }
-    if (monteCarlo) return runMonteCarloRender(args, scene);
+    if (monteCarlo) return runMonteCarloRender(args, scene, sceneLoadSeconds);
     printLimitations(scene, Renderer::Whitted);
     if (args.timeLimit > 0.0 || args.targetError > 0.0 || args.adaptive ||
         !args.sampleRange.empty() || !args.log.empty() || !args.reference.empty() ||
@@ -266,7 +292,10 @@ int runRender(const RenderArgs& args) {
                                    " 16x16 tiles rendered, the others are black",
                          metadata);
     }
+    const auto writeStart = std::chrono::steady_clock::now();
     writeRender(args.output, result.image, args.display, metadata);
+    printTimings(args, sceneLoadSeconds, accel.stats().buildSeconds, result.seconds,
+                 secondsSince(writeStart));
 
     const RayCounts& c = result.counts;
     std::fprintf(
@@ -319,6 +348,8 @@ Command addRenderCommand(CLI::App& app) {
     sub->add_flag("--list-cameras", args->listCameras,
                   "List the scene's cameras (index, name, projection, size, position) and exit");
     addMemoryLimitOption(sub, args->memoryLimit);
+    sub->add_flag("--timings", args->timings,
+                  "Print one line: scene load, BVH build, render and write, in seconds");
     sub->add_option("--time-limit", args->timeLimit, "mc: stop after this many seconds")
         ->check(CLI::PositiveNumber);
     sub->add_option(

@@ -9,8 +9,10 @@
 // together exactly. Slurm is driven through sbatch, squeue, sacct and scancel.
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <iostream>

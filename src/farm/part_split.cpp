@@ -43,8 +43,11 @@ namespace {
 
 // Boundary i of `count` near-equal pieces of [0, total): floor(i * total / count), so the
 // pieces tile [0, total) exactly and their sizes differ by at most one.
+// i * total stays below 2^63: total is at most limits::kMaxSpp or an image side, count at
+// most the --parts limit.
 std::uint64_t boundary(std::uint64_t i, std::uint64_t total, std::uint64_t count) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(i) * total) / count);
+    SNELL_CHECK(total == 0 || i <= (std::uint64_t{1} << 63) / total);
+    return i * total / count;
 }
 
 int pixelBoundary(int i, int total, int count) {

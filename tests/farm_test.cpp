@@ -239,6 +239,12 @@ TEST_F(FarmCli, DryRunPrintsBothScriptsAndWritesNothing) {
                               "--dry-run -o " + dir_ + "/w.exr");
     EXPECT_NE(samples.exitCode, 0);
     EXPECT_NE(samples.output.find("--split tiles"), std::string::npos) << samples.output;
+    // The open-ended rules of snell render are refused with their reason.
+    for (const char* rule : {"--time-limit 60", "--target-error 0.01", "--adaptive"}) {
+        const auto refused = farm(slurmCommand(std::string("--dry-run ") + rule));
+        EXPECT_NE(refused.exitCode, 0) << rule;
+        EXPECT_NE(refused.output.find("cannot split"), std::string::npos) << refused.output;
+    }
     const auto png = farm("slurm --parts 2 --dry-run -o " + dir_ + "/out.png");
     EXPECT_NE(png.exitCode, 0);
     EXPECT_NE(png.output.find(".exr"), std::string::npos) << png.output;

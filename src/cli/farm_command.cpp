@@ -49,7 +49,30 @@ struct FarmSlurmArgs {
     SlurmSettings slurm;
     std::string snell;  // empty: this binary's absolute path
     bool dryRun = false, requeue = false;
+    // Stopping rules of `snell render` that a split cannot honour: refused with the reason.
+    double timeLimit = 0.0, targetError = 0.0;
+    bool adaptive = false;
 };
+
+// Why a farm render takes none of the open-ended rules (docs/scale-out.md, "Time limits,
+// error targets and adaptive sampling").
+void refuseOpenEndedRules(const FarmSlurmArgs& args) {
+    if (args.timeLimit > 0.0)
+        throw UserError(
+            "--time-limit cannot split: each part would stop at its own sample count and the "
+            "ranges would not join; give --spp (from a short test's spp per second) and "
+            "--time, Slurm's limit of each part");
+    if (args.targetError > 0.0)
+        throw UserError(
+            "--target-error cannot split: the error is a property of the merged image; render "
+            "a first --spp, read the merge's estimated error, and render further samples with "
+            "`snell render --sample-range` (the merged image is itself mergeable)");
+    if (args.adaptive)
+        throw UserError(
+            "--adaptive cannot split: each part would choose its pixels' sample counts from "
+            "its own variance and reuse the same sample indices, so the parts would overlap "
+            "(snell merge refuses adaptive renders for that reason)");
+}
 
 // The absolute path of the running snell binary: the nodes run the same file (a shared
 // filesystem) unless --snell says otherwise.
@@ -72,6 +95,7 @@ std::string utcNow() {
 // The manifest of the render the arguments describe (no job submitted yet). The scene is
 // loaded here so a bad scene or option fails on the login node, not in N array tasks.
 FarmManifest planFarm(const FarmSlurmArgs& args) {
+    refuseOpenEndedRules(args);
     if (lowercaseExtension(args.output) != ".exr")
         throw UserError(SourceLocation{args.output, "", 0, 0},
                         "the farm's output must be .exr (snell merge writes the linear image "
@@ -318,6 +342,9 @@ Command addFarmCommand(CLI::App& app) {
     slurm->add_option("--emitter-sampling", args->emitterSampling, "mc: mis, light or bsdf")
         ->check(CLI::IsMember({"mis", "light", "bsdf"}));
     addTextureFilterOption(slurm, args->textureFilter);
+    slurm->add_option("--time-limit", args->timeLimit, "Refused, with the reason (use --spp)");
+    slurm->add_option("--target-error", args->targetError, "Refused, with the reason");
+    slurm->add_flag("--adaptive", args->adaptive, "Refused, with the reason");
     slurm->add_option("--partition", args->slurm.partition, "Slurm partition of every job");
     slurm->add_option("--time", args->slurm.time,
                       "Slurm time limit of each part (sbatch --time, e.g. 2:00:00)");

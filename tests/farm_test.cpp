@@ -36,7 +36,8 @@ TEST(FarmSplit, SampleRangesCoverEverySampleOnce) {
         for (const FarmPart& p : split.parts) {
             EXPECT_LT(p.samples.begin, p.samples.end);
             // Near-equal: floor(i * spp / parts) boundaries differ by floor or ceil of the mean.
-            EXPECT_LE(p.samples.end - p.samples.begin, static_cast<std::uint64_t>((spp + parts - 1) / parts));
+            EXPECT_LE(p.samples.end - p.samples.begin,
+                      static_cast<std::uint64_t>((spp + parts - 1) / parts));
             for (std::uint64_t s = p.samples.begin; s < p.samples.end; ++s) ++hits[s];
             EXPECT_EQ(p.window.pixelCount(), 48);  // the whole image
         }
@@ -56,9 +57,9 @@ TEST(FarmSplit, TilesCoverEveryPixelOnce) {
     };
     // 4 of 64x48: 2x2 (32x24 tiles, aspect 4:3) beats 4x1 (16x48) and 1x4 (64x12);
     // 6 of 1920x1080: 3x2 (640x540); 256 of 3840x2160: 16x16 (240x135); 7: a prime, strips.
-    for (const Case& c : {Case{4, 64, 48, 2, 2}, Case{6, 1920, 1080, 3, 2},
-                          Case{256, 3840, 2160, 16, 16}, Case{7, 70, 30, 7, 1},
-                          Case{5, 10, 300, 1, 5}}) {
+    for (const Case& c :
+         {Case{4, 64, 48, 2, 2}, Case{6, 1920, 1080, 3, 2}, Case{256, 3840, 2160, 16, 16},
+          Case{7, 70, 30, 7, 1}, Case{5, 10, 300, 1, 5}}) {
         const TileGrid grid = tileGridFor(c.parts, c.width, c.height);
         EXPECT_EQ(grid.columns, c.columns) << c.parts;
         EXPECT_EQ(grid.rows, c.rows) << c.parts;
@@ -183,9 +184,10 @@ class FarmCli : public ::testing::Test {
     void SetUp() override {
         dir_ = test::makeTempDir();
         fs::create_directories(dir_ + "/bin");
-        tool("sbatch",
-             "echo \"$*\" >> " + dir_ + "/sbatch.calls\n"
-             "n=$(wc -l < " + dir_ + "/sbatch.calls)\necho $((1000 + n))\n");
+        tool("sbatch", "echo \"$*\" >> " + dir_ +
+                           "/sbatch.calls\n"
+                           "n=$(wc -l < " +
+                           dir_ + "/sbatch.calls)\necho $((1000 + n))\n");
         tool("squeue", "exit 0\n");
         tool("sacct", "echo 'Slurm accounting storage is disabled' >&2\nexit 1\n");
         tool("scancel", "echo \"$*\" >> " + dir_ + "/scancel.calls\n");
@@ -227,16 +229,18 @@ TEST_F(FarmCli, DryRunPrintsBothScriptsAndWritesNothing) {
     // Tiles for the Whitted tracer: four --crop windows of the 2x2 grid.
     const auto tiles = farm("slurm " + std::string(SNELL_SOURCE_DIR) +
                             "/scenes/frosted_plate_smooth.json --width 24 --height 16 --parts 4 "
-                            "--split tiles --dry-run -o " + dir_ + "/w.exr");
+                            "--split tiles --dry-run -o " +
+                            dir_ + "/w.exr");
     ASSERT_EQ(tiles.exitCode, 0) << tiles.output;
-    for (const char* crop : {"--crop 0:12,0:8 ", "--crop 12:24,0:8 ", "--crop 0:12,8:16 ",
-                             "--crop 12:24,8:16 "})
+    for (const char* crop :
+         {"--crop 0:12,0:8 ", "--crop 12:24,0:8 ", "--crop 0:12,8:16 ", "--crop 12:24,8:16 "})
         EXPECT_NE(tiles.output.find(crop), std::string::npos) << crop << "\n" << tiles.output;
     EXPECT_NE(tiles.output.find("--mode whitted"), std::string::npos);
     // A sample split of the Whitted tracer is refused, as is a PNG output.
     const auto samples = farm("slurm " + std::string(SNELL_SOURCE_DIR) +
                               "/scenes/frosted_plate_smooth.json --parts 4 --split samples "
-                              "--dry-run -o " + dir_ + "/w.exr");
+                              "--dry-run -o " +
+                              dir_ + "/w.exr");
     EXPECT_NE(samples.exitCode, 0);
     EXPECT_NE(samples.output.find("--split tiles"), std::string::npos) << samples.output;
     // The open-ended rules of snell render are refused with their reason.
@@ -256,15 +260,14 @@ TEST_F(FarmCli, DryRunPrintsBothScriptsAndWritesNothing) {
 TEST_F(FarmCli, MissingPartsAreNamedRequeuedAloneAndTheMergeMatchesOneRun) {
     const auto submit = farm(slurmCommand());
     ASSERT_EQ(submit.exitCode, 0) << submit.output;
-    EXPECT_NE(submit.output.find("parts: job 1001, array 0-3"), std::string::npos)
-        << submit.output;
+    EXPECT_NE(submit.output.find("parts: job 1001, array 0-3"), std::string::npos) << submit.output;
     EXPECT_NE(submit.output.find("merge: job 1002 after job 1001"), std::string::npos);
     const std::string calls = readTextFile(dir_ + "/sbatch.calls");
     EXPECT_NE(calls.find("--parsable --array=0-3 " + dir_ + "/out.farm/parts.sbatch"),
               std::string::npos)
         << calls;
-    EXPECT_NE(calls.find("--parsable --dependency=afterok:1001 --kill-on-invalid-dep=yes " +
-                         dir_ + "/out.farm/merge.sbatch"),
+    EXPECT_NE(calls.find("--parsable --dependency=afterok:1001 --kill-on-invalid-dep=yes " + dir_ +
+                         "/out.farm/merge.sbatch"),
               std::string::npos)
         << calls;
     // A second submission of the same render is refused without --requeue.
@@ -312,7 +315,8 @@ TEST_F(FarmCli, MissingPartsAreNamedRequeuedAloneAndTheMergeMatchesOneRun) {
     EXPECT_NE(merge.output.find("samples 0:8"), std::string::npos) << merge.output;
     ASSERT_EQ(test::runSnell("render " + std::string(SNELL_SOURCE_DIR) +
                              "/scenes/frosted_plate.json --mode mc --width 24 --height 16 --spp 8 "
-                             "-o " + dir_ + "/single.exr")
+                             "-o " +
+                             dir_ + "/single.exr")
                   .exitCode,
               0);
     const Image merged = readImage(dir_ + "/out.exr");

@@ -78,7 +78,8 @@ TEST_F(SlurmFarm, MonteCarloPartsMergeToTheSingleRunAndARequeuedPartRejoins) {
         test::runSnell("farm slurm " + scene + size + " --mode mc --parts 4 --time 5 -o " + out);
     ASSERT_EQ(submit.exitCode, 0) << submit.output;
     EXPECT_NE(submit.output.find("array 0-3"), std::string::npos) << submit.output;
-    ASSERT_EQ(render(scene + size + " --mode mc --threads 2 -o " + dir_ + "/single.exr").exitCode, 0);
+    ASSERT_EQ(render(scene + size + " --mode mc --threads 2 -o " + dir_ + "/single.exr").exitCode,
+              0);
     expectWritten(out);
     const Image single = readImage(dir_ + "/single.exr");
     const Image merged = readImage(out);
@@ -110,8 +111,7 @@ TEST_F(SlurmFarm, MonteCarloPartsMergeToTheSingleRunAndARequeuedPartRejoins) {
 // Four tiles of the Whitted tracer, bitwise equal to the one-process render; until
 // `snell render --crop` exists, four sample ranges of the same scene in Monte Carlo.
 TEST_F(SlurmFarm, WhittedTilesMergeBitwise) {
-    const bool crop =
-        test::runSnell("render --help").output.find("--crop") != std::string::npos;
+    const bool crop = test::runSnell("render --help").output.find("--crop") != std::string::npos;
     const std::string scene = std::string(SNELL_SOURCE_DIR) + "/scenes/frosted_plate_smooth.json";
     const std::string settings =
         " --width 64 --height 48 --spp 4" + std::string(crop ? " --mode whitted" : " --mode mc");

@@ -22,7 +22,7 @@ Command addRasterBenchCommand(CLI::App& app);
 Command addCompareFiltersCommand(CLI::App& app);  // compare_filters_command.cpp
 Command addValidateCommand(CLI::App& app);        // validate_command.cpp: snell validate refraction
 Command addFiguresCommand(CLI::App& app);         // figures_command.cpp: snell figures --out DIR
-Command addFarmCommand(CLI::App& app);  // farm_command.cpp: snell farm slurm|status|merge
+Command addFarmCommand(CLI::App& app);            // farm_command.cpp: snell farm slurm|status|merge
 
 // The rasterizer's options (--shading, --interp, --sphere-resolution, --normals,
 // --crease-angle, --no-shadows, --shadow-map-size, --near, --no-cull) on a subcommand.

@@ -116,10 +116,10 @@ FarmManifest planFarm(const FarmSlurmArgs& args) {
         throw UserError("--split samples needs the Monte Carlo renderer (--mode mc): the " + mode +
                         " renderer draws every sample of a pixel at once; split it by --split "
                         "tiles");
-    const std::uint64_t spp =
-        monteCarlo ? (args.spp > 0 ? static_cast<std::uint64_t>(args.spp)
-                                   : monteCarloSpp(scene.camera.samplesPerPixel))
-                   : static_cast<std::uint64_t>(scene.camera.samplesPerPixel);
+    const std::uint64_t spp = monteCarlo
+                                  ? (args.spp > 0 ? static_cast<std::uint64_t>(args.spp)
+                                                  : monteCarloSpp(scene.camera.samplesPerPixel))
+                                  : static_cast<std::uint64_t>(scene.camera.samplesPerPixel);
 
     FarmManifest m;
     m.scene = args.scene.path.empty() ? std::string() : fs::absolute(args.scene.path).string();
@@ -130,13 +130,14 @@ FarmManifest planFarm(const FarmSlurmArgs& args) {
     m.slurm = args.slurm;
     // Every setting that changes the pixels, spelt out, so no part decides one for itself.
     std::vector<std::string>& r = m.renderArguments;
-    r = {"--mode", mode, "--width", std::to_string(scene.camera.width), "--height",
-         std::to_string(scene.camera.height), "--seed", std::to_string(args.seed)};
+    r = {"--mode",   mode,
+         "--width",  std::to_string(scene.camera.width),
+         "--height", std::to_string(scene.camera.height),
+         "--seed",   std::to_string(args.seed)};
     if (kind == SplitKind::Tiles && (monteCarlo || args.spp > 0))
         r.insert(r.end(), {"--spp", std::to_string(spp)});
     if (!args.scene.camera.empty()) r.insert(r.end(), {"--camera", args.scene.camera});
-    if (!args.scene.background.empty())
-        r.insert(r.end(), {"--background", args.scene.background});
+    if (!args.scene.background.empty()) r.insert(r.end(), {"--background", args.scene.background});
     if (args.scene.allowExternalUris) r.push_back("--allow-external-uris");
     if (!args.emitterSampling.empty())
         r.insert(r.end(), {"--emitter-sampling", args.emitterSampling});
@@ -269,8 +270,7 @@ int runFarmSlurm(const FarmSlurmArgs& args) {
     manifest.submissions.push_back(submission);
     writeManifest(farmDir, manifest);
     std::printf("merge: job %s%s -> %s\n", submission.mergeJob.c_str(),
-                submission.arrayJob.empty() ? ""
-                                            : (" after job " + submission.arrayJob).c_str(),
+                submission.arrayJob.empty() ? "" : (" after job " + submission.arrayJob).c_str(),
                 manifest.output.c_str());
     std::printf("farm directory: %s (snell farm status %s)\n", farmDir.string().c_str(),
                 shellQuote(farmDir.string()).c_str());
@@ -328,16 +328,18 @@ Command addFarmCommand(CLI::App& app) {
     slurm->add_option("--parts", args->parts, "Number of parts (array tasks)")
         ->required()
         ->check(CLI::Range(1, 100000));
-    slurm->add_option("--split", args->split,
-                      "samples (Monte Carlo: sample ranges of the whole image; the default for "
-                      "mc) or tiles (pixel windows, any renderer; the default otherwise)")
+    slurm
+        ->add_option("--split", args->split,
+                     "samples (Monte Carlo: sample ranges of the whole image; the default for "
+                     "mc) or tiles (pixel windows, any renderer; the default otherwise)")
         ->check(CLI::IsMember({"samples", "tiles"}));
     slurm->add_option("--spp", args->spp, "Samples per pixel of the whole render")
         ->check(CLI::Range(1, limits::kMaxSpp));
     addSizeOptions(slurm, args->width, args->height, "Image", false);
     slurm->add_option("--seed", args->seed, "Seed of the pixel jitter")->capture_default_str();
-    slurm->add_option("--mode", args->mode,
-                      "Renderer: whitted, raster or mc (default: as snell render chooses)")
+    slurm
+        ->add_option("--mode", args->mode,
+                     "Renderer: whitted, raster or mc (default: as snell render chooses)")
         ->check(CLI::IsMember({"whitted", "raster", "mc"}));
     slurm->add_option("--emitter-sampling", args->emitterSampling, "mc: mis, light or bsdf")
         ->check(CLI::IsMember({"mis", "light", "bsdf"}));
@@ -349,8 +351,9 @@ Command addFarmCommand(CLI::App& app) {
     slurm->add_option("--time", args->slurm.time,
                       "Slurm time limit of each part (sbatch --time, e.g. 2:00:00)");
     slurm->add_option("--merge-time", args->slurm.mergeTime, "Slurm time limit of the merge job");
-    slurm->add_option("--cpus-per-task", args->slurm.cpusPerTask,
-                      "CPUs of each part (sbatch --cpus-per-task; snell's --threads); default 1")
+    slurm
+        ->add_option("--cpus-per-task", args->slurm.cpusPerTask,
+                     "CPUs of each part (sbatch --cpus-per-task; snell's --threads); default 1")
         ->check(CLI::Range(1, 4096));
     slurm->add_option("--mem", args->slurm.memory, "Memory of each part (sbatch --mem, e.g. 8G)");
     slurm->add_option("--setup", args->slurm.setup,
@@ -366,8 +369,8 @@ Command addFarmCommand(CLI::App& app) {
 
     auto statusTarget = std::make_shared<std::string>();
     auto noQueue = std::make_shared<bool>(false);
-    CLI::App* status = farm->add_subcommand(
-        "status", "Which parts are done, running, queued, failed or missing");
+    CLI::App* status =
+        farm->add_subcommand("status", "Which parts are done, running, queued, failed or missing");
     status->add_option("farm", *statusTarget, "The farm directory, or the output image")
         ->required();
     status->add_flag("--no-queue", *noQueue, "Only the files: do not ask squeue and sacct");

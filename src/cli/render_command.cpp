@@ -45,7 +45,8 @@ struct RenderArgs {
     DisplayTransform display;   // --exposure, --tonemap: PNG only
     bool listCameras = false;   // --list-cameras: print the scene's cameras, render nothing
     std::string memoryLimit;    // --memory-limit: empty for the available memory
-    bool timings = false;       // --timings: one line of where the time went
+
+    bool timings = false;  // --timings: one line of where the time went
 };
 
 // Seconds since `start` on the steady clock.
@@ -243,7 +244,8 @@ int runRender(const RenderArgs& args) {
     if (args.spp > 0) scene.camera.samplesPerPixel = args.spp;
     applyTextureFilter(scene, args.textureFilter);
     checkWritableImagePath(args.output);  // fail before rendering, not after
-    if (args.mode == "raster") return runRasterRender(args, scene, sceneLoadSeconds);  // no plan stages, no BVH
+    if (args.mode == "raster")
+        return runRasterRender(args, scene, sceneLoadSeconds);  // no plan stages, no BVH
 
     const Plan plan = makePlan(scene);
     const bool monteCarlo = args.mode == "mc" || (!args.modeGiven && plan.monteCarlo);

@@ -38,7 +38,9 @@ fs::path findFarmDirectory(const fs::path& dirOrOutput) {
                         manifestPath(dir).string() + ")");
 }
 
-fs::path manifestPath(const fs::path& farmDir) { return farmDir / "farm.json"; }
+fs::path manifestPath(const fs::path& farmDir) {
+    return farmDir / "farm.json";
+}
 fs::path partPath(const fs::path& farmDir, int index) {
     return farmDir / "parts" / (partStem(index) + ".exr");
 }
@@ -48,7 +50,9 @@ fs::path partialPartPath(const fs::path& farmDir, int index) {
 fs::path partLogPath(const fs::path& farmDir, int index) {
     return farmDir / "logs" / (partStem(index) + ".log");
 }
-fs::path mergeLogPath(const fs::path& farmDir) { return farmDir / "logs" / "merge.log"; }
+fs::path mergeLogPath(const fs::path& farmDir) {
+    return farmDir / "logs" / "merge.log";
+}
 
 std::string manifestToJson(const FarmManifest& m) {
     nlohmann::ordered_json parts = nlohmann::ordered_json::array();
@@ -62,27 +66,26 @@ std::string manifestToJson(const FarmManifest& m) {
                                {"parts", s.parts},
                                {"merge_job", s.mergeJob},
                                {"submitted", s.submitted}});
-    const nlohmann::ordered_json json = {
-        {"snell_farm", kManifestVersion},
-        {"scene", m.scene},
-        {"output", m.output},
-        {"snell", m.snell},
-        {"mode", m.mode},
-        {"render_arguments", m.renderArguments},
-        {"split",
-         {{"kind", toString(m.split.kind)},
-          {"width", m.split.width},
-          {"height", m.split.height},
-          {"spp", m.split.spp},
-          {"parts", parts}}},
-        {"slurm",
-         {{"partition", m.slurm.partition},
-          {"time", m.slurm.time},
-          {"merge_time", m.slurm.mergeTime},
-          {"cpus_per_task", m.slurm.cpusPerTask},
-          {"memory", m.slurm.memory},
-          {"setup", m.slurm.setup}}},
-        {"submissions", submissions}};
+    const nlohmann::ordered_json json = {{"snell_farm", kManifestVersion},
+                                         {"scene", m.scene},
+                                         {"output", m.output},
+                                         {"snell", m.snell},
+                                         {"mode", m.mode},
+                                         {"render_arguments", m.renderArguments},
+                                         {"split",
+                                          {{"kind", toString(m.split.kind)},
+                                           {"width", m.split.width},
+                                           {"height", m.split.height},
+                                           {"spp", m.split.spp},
+                                           {"parts", parts}}},
+                                         {"slurm",
+                                          {{"partition", m.slurm.partition},
+                                           {"time", m.slurm.time},
+                                           {"merge_time", m.slurm.mergeTime},
+                                           {"cpus_per_task", m.slurm.cpusPerTask},
+                                           {"memory", m.slurm.memory},
+                                           {"setup", m.slurm.setup}}},
+                                         {"submissions", submissions}};
     return json.dump(2) + "\n";
 }
 
@@ -140,10 +143,9 @@ FarmManifest manifestFromJson(const std::string& text, const std::string& file) 
         m.slurm.setup = slurm.at("setup").get<std::vector<std::string>>();
         key = "submissions";
         for (const nlohmann::json& s : json.at(key))
-            m.submissions.push_back({s.at("array_job").get<std::string>(),
-                                     s.at("parts").get<std::vector<int>>(),
-                                     s.at("merge_job").get<std::string>(),
-                                     s.at("submitted").get<std::string>()});
+            m.submissions.push_back(
+                {s.at("array_job").get<std::string>(), s.at("parts").get<std::vector<int>>(),
+                 s.at("merge_job").get<std::string>(), s.at("submitted").get<std::string>()});
         return m;
     } catch (const nlohmann::json::exception& e) {
         throw UserError(SourceLocation{file, key, 0, 0},

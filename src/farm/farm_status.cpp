@@ -9,11 +9,16 @@ namespace fs = std::filesystem;
 
 const char* toString(PartState state) {
     switch (state) {
-        case PartState::Done: return "done";
-        case PartState::Running: return "running";
-        case PartState::Queued: return "queued";
-        case PartState::Failed: return "failed";
-        case PartState::Missing: return "missing";
+        case PartState::Done:
+            return "done";
+        case PartState::Running:
+            return "running";
+        case PartState::Queued:
+            return "queued";
+        case PartState::Failed:
+            return "failed";
+        case PartState::Missing:
+            return "missing";
     }
     return "?";
 }
@@ -84,8 +89,8 @@ FarmStatus farmStatus(const FarmManifest& manifest, const fs::path& farmDir,
                                                   : " (" + q->reason + ")"));
             } else if (auto f = findJob(queue.finished, submission->arrayJob, part.index)) {
                 // sacct remembers it; with no file, it ended without a part whatever it says.
-                const bool live = f->state == "RUNNING" || f->state == "PENDING" ||
-                                  f->state == "REQUEUED";
+                const bool live =
+                    f->state == "RUNNING" || f->state == "PENDING" || f->state == "REQUEUED";
                 p.state = live ? PartState::Queued : PartState::Failed;
                 details.push_back(f->state + (f->reason.empty() ? "" : ", exit " + f->reason));
             }
@@ -104,9 +109,9 @@ FarmStatus farmStatus(const FarmManifest& manifest, const fs::path& farmDir,
     if (!manifest.submissions.empty()) {
         status.mergeJob = manifest.submissions.back().mergeJob;
         if (auto q = findJob(queue.queued, status.mergeJob, -1))
-            status.mergeState = q->state + (q->reason.empty() || q->reason == "None"
-                                                ? std::string()
-                                                : " (" + q->reason + ")");
+            status.mergeState =
+                q->state +
+                (q->reason.empty() || q->reason == "None" ? std::string() : " (" + q->reason + ")");
         else if (auto f = findJob(queue.finished, status.mergeJob, -1))
             status.mergeState = f->state;
     }
@@ -128,8 +133,7 @@ std::string formatFarmStatus(const FarmManifest& manifest, const fs::path& farmD
     std::ostringstream out;
     out << "farm " << farmDir.string() << ": " << manifest.split.parts.size() << " parts by "
         << toString(manifest.split.kind) << " of " << manifest.split.width << "x"
-        << manifest.split.height << ", " << manifest.split.spp << " spp, " << manifest.mode
-        << "\n";
+        << manifest.split.height << ", " << manifest.split.spp << " spp, " << manifest.mode << "\n";
     int counts[5] = {0, 0, 0, 0, 0};
     std::vector<int> notDone;
     for (const PartStatus& p : status.parts) {
@@ -138,7 +142,8 @@ std::string formatFarmStatus(const FarmManifest& manifest, const fs::path& farmD
         char line[64];
         std::snprintf(line, sizeof(line), "part %3d  %-8s", p.index, toString(p.state));
         out << line << "  "
-            << describePart(manifest.split, manifest.split.parts.at(static_cast<std::size_t>(p.index)));
+            << describePart(manifest.split,
+                            manifest.split.parts.at(static_cast<std::size_t>(p.index)));
         if (!p.job.empty()) out << "  job " << p.job;
         if (p.state == PartState::Done) out << "  " << p.bytes << " bytes";
         if (!p.detail.empty()) out << "  " << p.detail;

@@ -93,8 +93,7 @@ FarmSplit splitRender(SplitKind kind, int parts, int width, int height, std::uin
                                      pixelBoundary(column + 1, width, grid.columns),
                                      pixelBoundary(row, height, grid.rows),
                                      pixelBoundary(row + 1, height, grid.rows)};
-            split.parts.push_back(
-                {row * grid.columns + column, SampleRange{0, spp}, window});
+            split.parts.push_back({row * grid.columns + column, SampleRange{0, spp}, window});
         }
     return split;
 }

@@ -18,8 +18,12 @@ std::string shellQuote(const std::string& text) {
     return quoted + "'";
 }
 
-fs::path partsScriptPath(const fs::path& farmDir) { return farmDir / "parts.sbatch"; }
-fs::path mergeScriptPath(const fs::path& farmDir) { return farmDir / "merge.sbatch"; }
+fs::path partsScriptPath(const fs::path& farmDir) {
+    return farmDir / "parts.sbatch";
+}
+fs::path mergeScriptPath(const fs::path& farmDir) {
+    return farmDir / "merge.sbatch";
+}
 
 namespace {
 
@@ -67,7 +71,8 @@ std::string partsScript(const FarmManifest& manifest, const fs::path& farmDir) {
         << "` says what is done.\n"
         << "#SBATCH --job-name=" << shellQuote(jobName(manifest)) << "\n"
         << "#SBATCH --array=0-" << count - 1 << "\n"
-        << "#SBATCH --output=" << shellQuote((farmDir / "logs" / "part-%3a.log").string()) << "\n"
+        << "#SBATCH --output=" << shellQuote((farmDir / "logs" / "part-%3a.log").string())
+        << "\n"
         // Preemption or a node failure puts the task back in the queue; it starts over.
         << "#SBATCH --requeue\n";
     if (manifest.slurm.cpusPerTask > 0)
@@ -87,8 +92,7 @@ std::string partsScript(const FarmManifest& manifest, const fs::path& farmDir) {
             << "        ;;\n";
     }
     out << "    *)\n"
-        << "        echo \"snell farm: there is no part $task (0 to " << count - 1
-        << ")\" >&2\n"
+        << "        echo \"snell farm: there is no part $task (0 to " << count - 1 << ")\" >&2\n"
         << "        exit 2\n"
         << "        ;;\n"
         << "esac\n"

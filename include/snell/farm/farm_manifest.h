@@ -18,11 +18,11 @@
 namespace snell {
 
 struct SlurmSettings {
-    std::string partition;    // sbatch --partition; empty: the cluster's default
-    std::string time;         // sbatch --time of each part (e.g. "2:00:00"); empty: default
-    std::string mergeTime;    // sbatch --time of the merge job; empty: default
-    int cpusPerTask = 0;      // sbatch --cpus-per-task, also snell's --threads; 0: one CPU
-    std::string memory;       // sbatch --mem of each part (e.g. "4G"); empty: default
+    std::string partition;           // sbatch --partition; empty: the cluster's default
+    std::string time;                // sbatch --time of each part (e.g. "2:00:00"); empty: default
+    std::string mergeTime;           // sbatch --time of the merge job; empty: default
+    int cpusPerTask = 0;             // sbatch --cpus-per-task, also snell's --threads; 0: one CPU
+    std::string memory;              // sbatch --mem of each part (e.g. "4G"); empty: default
     std::vector<std::string> setup;  // shell lines run before snell (`module load ...`)
 };
 

@@ -24,8 +24,8 @@ const char* toString(PartState state);
 struct PartStatus {
     int index = 0;
     PartState state = PartState::Missing;
-    std::string job;     // "123_4": the array task that renders it last; empty if never sent
-    std::string detail;  // the scheduler's state and reason, the partial file, the log's end
+    std::string job;           // "123_4": the array task that renders it last; empty if never sent
+    std::string detail;        // the scheduler's state and reason, the partial file, the log's end
     std::uintmax_t bytes = 0;  // size of the final file when done
 };
 

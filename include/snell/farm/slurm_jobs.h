@@ -21,8 +21,8 @@ bool cancelJob(const std::string& jobId, std::string* why);
 
 // One job or array task as squeue or sacct report it.
 struct JobState {
-    std::string job;  // the job id (of the array, for an array task)
-    int task = -1;    // the array task id; -1 for a job that is not an array task
+    std::string job;     // the job id (of the array, for an array task)
+    int task = -1;       // the array task id; -1 for a job that is not an array task
     std::string state;   // PENDING, RUNNING, COMPLETED, FAILED, TIMEOUT, PREEMPTED, ...
     std::string reason;  // squeue's reason (Dependency, Resources, ...) or sacct's exit code
 };
@@ -37,7 +37,7 @@ std::vector<JobState> parseSacctLines(const std::string& text);
 // What the scheduler says about some jobs right now. A tool that is missing or fails
 // (sacct without accounting storage) leaves its list empty and says why in `notes`.
 struct QueueSnapshot {
-    bool queueKnown = false;  // squeue answered
+    bool queueKnown = false;         // squeue answered
     std::vector<JobState> queued;    // squeue: pending and running jobs
     std::vector<JobState> finished;  // sacct: every state it remembers
     std::vector<std::string> notes;

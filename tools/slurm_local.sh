@@ -35,6 +35,9 @@ install_packages() {
 
 start_munge() {
     if [ -f "$state/munged.pid" ] && kill -0 "$(cat "$state/munged.pid")" 2>/dev/null; then return; fi
+    # A munged that the package's init script (or the machine) runs already: use it, and
+    # leave it running on `stop` (no pid file of ours).
+    if munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then return; fi
     install -d -o munge -g munge -m 0700 /etc/munge /var/lib/munge /var/log/munge
     install -d -o munge -g munge -m 0755 /run/munge
     if [ ! -s /etc/munge/munge.key ]; then

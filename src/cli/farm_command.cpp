@@ -170,13 +170,18 @@ void printDryRun(const FarmManifest& manifest, const fs::path& farmDir,
                 partsScript(manifest, farmDir).c_str());
     std::printf("# ---- %s\n%s", mergeScriptPath(farmDir).string().c_str(),
                 mergeScript(manifest, farmDir).c_str());
-    std::string array = "sbatch --parsable";
-    for (const std::string& o : arraySubmitOptions(parts)) array += " " + shellQuote(o);
+    std::printf("# ---- submission\n");
+    if (!parts.empty()) {
+        std::string array = "sbatch --parsable";
+        for (const std::string& o : arraySubmitOptions(parts)) array += " " + shellQuote(o);
+        std::printf("%s %s\n", array.c_str(),
+                    shellQuote(partsScriptPath(farmDir).string()).c_str());
+    }
     std::string merge = "sbatch --parsable";
-    for (const std::string& o : mergeSubmitOptions("ARRAY_JOB_ID")) merge += " " + shellQuote(o);
-    std::printf("# ---- submission\n%s %s\n%s %s\n", array.c_str(),
-                shellQuote(partsScriptPath(farmDir).string()).c_str(), merge.c_str(),
-                shellQuote(mergeScriptPath(farmDir).string()).c_str());
+    if (!parts.empty())
+        for (const std::string& o : mergeSubmitOptions("ARRAY_JOB_ID"))
+            merge += " " + shellQuote(o);
+    std::printf("%s %s\n", merge.c_str(), shellQuote(mergeScriptPath(farmDir).string()).c_str());
 }
 
 void writeScripts(const FarmManifest& manifest, const fs::path& farmDir) {
@@ -236,7 +241,7 @@ int runFarmSlurm(const FarmSlurmArgs& args) {
         if (mergeQueued) oldMergeJob = status.mergeJob;
     }
     if (args.dryRun) {
-        printDryRun(manifest, farmDir, parts.empty() ? std::vector<int>{0} : parts);
+        printDryRun(manifest, farmDir, parts);
         return 0;
     }
     writeScripts(manifest, farmDir);

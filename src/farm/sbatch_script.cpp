@@ -48,15 +48,24 @@ void writeSetup(std::ostream& out, const FarmManifest& manifest) {
 
 }  // namespace
 
+// Appends a space and `word`, quoted (appending, not `" " + word`: GCC 12 warns falsely
+// on that form, -Wrestrict).
+static void appendWord(std::string& command, const std::string& word) {
+    command += ' ';
+    command += shellQuote(word);
+}
+
 std::string partRenderCommand(const FarmManifest& manifest, const fs::path& farmDir, int index) {
     const FarmPart& part = manifest.split.parts.at(static_cast<std::size_t>(index));
     std::string command = manifest.snell + " render";
-    if (!manifest.scene.empty()) command += " " + shellQuote(manifest.scene);
-    for (const std::string& a : manifest.renderArguments) command += " " + shellQuote(a);
-    for (const std::string& a : partRenderArguments(manifest.split, part))
-        command += " " + shellQuote(a);
-    command += " --threads " + std::to_string(std::max(1, manifest.slurm.cpusPerTask));
-    command += " --timings -o " + shellQuote(partialPartPath(farmDir, index).string());
+    if (!manifest.scene.empty()) appendWord(command, manifest.scene);
+    for (const std::string& a : manifest.renderArguments) appendWord(command, a);
+    for (const std::string& a : partRenderArguments(manifest.split, part)) appendWord(command, a);
+    appendWord(command, "--threads");
+    appendWord(command, std::to_string(std::max(1, manifest.slurm.cpusPerTask)));
+    appendWord(command, "--timings");
+    appendWord(command, "-o");
+    appendWord(command, partialPartPath(farmDir, index).string());
     return command;
 }
 
@@ -130,8 +139,12 @@ std::string arrayTaskList(const std::vector<int>& parts) {
     for (std::size_t i = 0; i < sorted.size();) {
         std::size_t j = i;
         while (j + 1 < sorted.size() && sorted[j + 1] == sorted[j] + 1) ++j;
-        list += (list.empty() ? "" : ",") + std::to_string(sorted[i]);
-        if (j > i) list += "-" + std::to_string(sorted[j]);
+        if (!list.empty()) list += ',';
+        list += std::to_string(sorted[i]);
+        if (j > i) {
+            list += '-';
+            list += std::to_string(sorted[j]);
+        }
         i = j + 1;
     }
     return list;

@@ -1,5 +1,6 @@
 #include "snell/farm/farm_status.h"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 

@@ -20,6 +20,7 @@
 #include "snell/farm/sbatch_script.h"
 #include "snell/farm/slurm_jobs.h"
 #include "snell/image/image.h"
+#include "snell/scene/memory_estimate.h"
 #include "test_support.h"
 
 namespace snell {
@@ -125,6 +126,7 @@ FarmManifest exampleManifest() {
     m.slurm.partition = "short";
     m.slurm.time = "0:30:00";
     m.slurm.cpusPerTask = 8;
+    m.slurm.mergeMemory = "16G";
     m.slurm.setup = {"module load snell"};
     m.submissions = {{"4711", {0, 1, 2, 3}, "4712", "2026-12-15T16:00:00Z"}};
     return m;
@@ -155,6 +157,7 @@ TEST(FarmScripts, PartsScriptRendersEachRangeOnceAndRenamesOnSuccess) {
         << script;
     EXPECT_NE(script.find("mv -f \"$partial\" \"$final\""), std::string::npos);
     const std::string merge = mergeScript(m, dir);
+    EXPECT_NE(merge.find("#SBATCH --mem=16G\n"), std::string::npos) << merge;
     EXPECT_NE(merge.find("/opt/snell/bin/snell farm merge /shared/out/glass.farm\n"),
               std::string::npos)
         << merge;
@@ -226,6 +229,11 @@ TEST_F(FarmCli, DryRunPrintsBothScriptsAndWritesNothing) {
         EXPECT_NE(run.output.find(needle), std::string::npos) << needle << "\n" << run.output;
     EXPECT_FALSE(fs::exists(dir_ + "/out.farm"));
     EXPECT_FALSE(fs::exists(dir_ + "/sbatch.calls"));
+    // 24 x 16 pixels x (150 + 3 further parts x 56) bytes = 122 112 bytes (the merge model of
+    // docs/scale-out.md, fitted to the 4K measurement).
+    EXPECT_NE(run.output.find("# merge: estimated peak memory " + formatBytes(122112)),
+              std::string::npos)
+        << run.output;
     // Tiles for the Whitted tracer: four --crop windows of the 2x2 grid.
     const auto tiles = farm("slurm " + std::string(SNELL_SOURCE_DIR) +
                             "/scenes/frosted_plate_smooth.json --width 24 --height 16 --parts 4 "

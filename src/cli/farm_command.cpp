@@ -29,6 +29,7 @@
 #include "snell/farm/sbatch_script.h"
 #include "snell/farm/slurm_jobs.h"
 #include "snell/integrators/progressive.h"
+#include "snell/scene/memory_estimate.h"
 #include "snell/scene/plan.h"
 
 namespace snell::cli {
@@ -145,6 +146,17 @@ FarmManifest planFarm(const FarmSlurmArgs& args) {
     return m;
 }
 
+// The merge job's peak memory, from the 4K measurement of docs/scale-out.md: 150 bytes a
+// pixel for the first part, the merged film and the write, plus one in-memory film (56 bytes
+// a pixel: PixelStats) for every further sample part, since `snell merge` holds them all.
+// Tiles add up to one image.
+std::uint64_t estimatedMergeBytes(const FarmSplit& split) {
+    const auto pixels = static_cast<std::uint64_t>(split.width) * split.height;
+    const std::uint64_t further =
+        split.kind == SplitKind::Samples ? split.parts.size() - 1 : std::uint64_t{1};
+    return pixels * (150 + 56 * further);
+}
+
 // The first difference between the render an earlier submission set up and this one, or
 // empty when they are the same render (so its finished parts can be kept).
 std::string renderDifference(const FarmManifest& before, const FarmManifest& now) {
@@ -166,6 +178,8 @@ std::string renderDifference(const FarmManifest& before, const FarmManifest& now
 void printDryRun(const FarmManifest& manifest, const fs::path& farmDir,
                  const std::vector<int>& parts) {
     std::printf("# farm directory: %s (not written: --dry-run)\n", farmDir.string().c_str());
+    std::printf("# merge: estimated peak memory %s\n",
+                formatBytes(estimatedMergeBytes(manifest.split)).c_str());
     std::printf("# ---- %s\n%s", partsScriptPath(farmDir).string().c_str(),
                 partsScript(manifest, farmDir).c_str());
     std::printf("# ---- %s\n%s", mergeScriptPath(farmDir).string().c_str(),
@@ -274,9 +288,9 @@ int runFarmSlurm(const FarmSlurmArgs& args) {
     }
     manifest.submissions.push_back(submission);
     writeManifest(farmDir, manifest);
-    std::printf("merge: job %s%s -> %s\n", submission.mergeJob.c_str(),
+    std::printf("merge: job %s%s -> %s (estimated peak memory %s)\n", submission.mergeJob.c_str(),
                 submission.arrayJob.empty() ? "" : (" after job " + submission.arrayJob).c_str(),
-                manifest.output.c_str());
+                manifest.output.c_str(), formatBytes(estimatedMergeBytes(manifest.split)).c_str());
     std::printf("farm directory: %s (snell farm status %s)\n", farmDir.string().c_str(),
                 shellQuote(farmDir.string()).c_str());
     return 0;
@@ -361,6 +375,8 @@ Command addFarmCommand(CLI::App& app) {
                      "CPUs of each part (sbatch --cpus-per-task; snell's --threads); default 1")
         ->check(CLI::Range(1, 4096));
     slurm->add_option("--mem", args->slurm.memory, "Memory of each part (sbatch --mem, e.g. 8G)");
+    slurm->add_option("--merge-mem", args->slurm.mergeMemory,
+                      "Memory of the merge job (sbatch --mem; the submission prints an estimate)");
     slurm->add_option("--setup", args->slurm.setup,
                       "A shell line each job runs first, e.g. \"module load snell\" (repeatable)");
     slurm->add_option("--snell", args->snell,

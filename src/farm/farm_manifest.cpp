@@ -84,6 +84,7 @@ std::string manifestToJson(const FarmManifest& m) {
                                            {"merge_time", m.slurm.mergeTime},
                                            {"cpus_per_task", m.slurm.cpusPerTask},
                                            {"memory", m.slurm.memory},
+                                           {"merge_memory", m.slurm.mergeMemory},
                                            {"setup", m.slurm.setup}}},
                                          {"submissions", submissions}};
     return json.dump(2) + "\n";
@@ -140,6 +141,7 @@ FarmManifest manifestFromJson(const std::string& text, const std::string& file) 
         m.slurm.mergeTime = slurm.at("merge_time").get<std::string>();
         m.slurm.cpusPerTask = slurm.at("cpus_per_task").get<int>();
         m.slurm.memory = slurm.at("memory").get<std::string>();
+        m.slurm.mergeMemory = slurm.at("merge_memory").get<std::string>();
         m.slurm.setup = slurm.at("setup").get<std::vector<std::string>>();
         key = "submissions";
         for (const nlohmann::json& s : json.at(key))

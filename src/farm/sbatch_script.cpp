@@ -126,6 +126,8 @@ std::string mergeScript(const FarmManifest& manifest, const fs::path& farmDir) {
         << "# refuses an incomplete set and names the missing parts.\n"
         << "#SBATCH --job-name=" << shellQuote(jobName(manifest) + "-merge") << "\n"
         << "#SBATCH --output=" << shellQuote(mergeLogPath(farmDir).string()) << "\n";
+    if (!manifest.slurm.mergeMemory.empty())
+        out << "#SBATCH --mem=" << shellQuote(manifest.slurm.mergeMemory) << "\n";
     writeCommonDirectives(out, manifest, true);
     writeSetup(out, manifest);
     out << manifest.snell << " farm merge " << shellQuote(farmDir.string()) << "\n";

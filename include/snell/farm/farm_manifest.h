@@ -23,6 +23,7 @@ struct SlurmSettings {
     std::string mergeTime;           // sbatch --time of the merge job; empty: default
     int cpusPerTask = 0;             // sbatch --cpus-per-task, also snell's --threads; 0: one CPU
     std::string memory;              // sbatch --mem of each part (e.g. "4G"); empty: default
+    std::string mergeMemory;         // sbatch --mem of the merge job; empty: default
     std::vector<std::string> setup;  // shell lines run before snell (`module load ...`)
 };
 

@@ -4,6 +4,7 @@
 // against the ray tracer on the same scene.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -219,28 +220,51 @@ int runRasterBench(const BenchArgs& args) {
         scene.source.c_str(), args.width, args.height, triangles, lights, toString(options.shading),
         toString(options.interpolation), tessellate);
 
+    // Each stage's median over the frames (the machine is shared, so single frames vary),
+    // and the process CPU time of a frame beside its wall-clock time.
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
+    auto cpuSeconds = [] {
+        timespec t{};
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+        return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    };
     auto bench = [&](bool shadows) {
         RasterOptions o = options;
         o.shadows = shadows;
-        RasterStats best;
-        double bestSeconds = 1e300;
+        std::vector<double> frame, cpu, shadow, vertex, setup, fragment;
+        RasterStats last;
         for (int i = 0; i < args.repeats; ++i) {
+            const double cpuStart = cpuSeconds();
             const RasterResult r = renderRaster(scene, meshes, o);
-            if (r.stats.frameSeconds() < bestSeconds) {
-                bestSeconds = r.stats.frameSeconds();
-                best = r.stats;
-            }
+            cpu.push_back(cpuSeconds() - cpuStart);
+            last = r.stats;
+            frame.push_back(r.stats.frameSeconds());
+            shadow.push_back(r.stats.shadowSeconds);
+            vertex.push_back(r.stats.vertexSeconds);
+            setup.push_back(r.stats.setupSeconds);
+            fragment.push_back(r.stats.fragmentSeconds);
         }
+        const double ms = 1e3 * median(frame);
         std::printf(
-            "raster %-12s %8.1f ms/frame (shadow maps %.1f ms over %d views, draw %.1f ms), %.2f M "
-            "triangles/s; %lld culled, %lld clipped, %lld fragments\n",
-            shadows ? "with shadows" : "no shadows", 1e3 * bestSeconds, 1e3 * best.shadowSeconds,
-            best.shadowViews, 1e3 * best.drawSeconds, triangles / bestSeconds * 1e-6, best.culled,
-            best.clipped, best.fragments);
-        return bestSeconds;
+            "raster %-12s %8.1f ms/frame (median of %d; best %.1f ms; CPU %.1f ms), %.2f M "
+            "triangles/s\n"
+            "  stages (median ms): shadow maps %.1f over %d views, vertex %.1f, setup %.1f, "
+            "fragments %.1f\n"
+            "  %lld culled, %lld clipped, %lld outside, %lld fragments\n",
+            shadows ? "with shadows" : "no shadows", ms, args.repeats,
+            1e3 * *std::min_element(frame.begin(), frame.end()), 1e3 * median(cpu),
+            triangles / median(frame) * 1e-6, 1e3 * median(shadow), last.shadowViews,
+            1e3 * median(vertex), 1e3 * median(setup), 1e3 * median(fragment), last.culled,
+            last.clipped, last.outside, last.fragments);
+        return median(frame);
     };
-    const double withShadows = bench(true);
-    bench(false);
+    // --no-shadows times the frame without shadow maps only; otherwise both are timed.
+    const double withShadows = options.shadows ? bench(true) : 0.0;
+    const double withoutShadows = bench(false);
     if (args.whitted) {
         const Plan plan = makePlan(scene);
         const Accel accel(scene);
@@ -251,9 +275,10 @@ int runRasterBench(const BenchArgs& args) {
             best = std::min(best, renderWhitted(scene, accel, plan, ro).seconds);
         std::printf(
             "whitted ray tracer    %8.1f ms/frame (BVH build %.3f s, not in the frame); raster "
-            "with "
-            "shadows is %.1fx faster\n",
-            1e3 * best, accel.stats().buildSeconds, best / withShadows);
+            "%s is %.1fx faster\n",
+            1e3 * best, accel.stats().buildSeconds,
+            options.shadows ? "with shadows" : "without shadows",
+            best / (options.shadows ? withShadows : withoutShadows));
     }
     return 0;
 }
@@ -294,7 +319,8 @@ Command addRasterBenchCommand(CLI::App& app) {
     addSceneArgument(sub, args->scene);
     addSizeOptions(sub, args->width, args->height, "Image", true);
     addThreadsOption(sub, args->threads);
-    sub->add_option("--repeats", args->repeats, "Frames timed; the best is reported")
+    sub->add_option("--repeats", args->repeats,
+                    "Frames timed; the median is reported, stage by stage")
         ->capture_default_str()
         ->check(CLI::Range(1, 100));
     sub->add_flag("!--no-whitted", args->whitted, "Skip the ray tracer comparison");

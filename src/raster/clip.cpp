@@ -31,14 +31,6 @@ bool lexicographicallyLess(const Vec4& a, const Vec4& b) {
 
 }  // namespace
 
-std::uint32_t clipOutcode(const Vec4& clip) {
-    std::uint32_t code = 0;
-    for (int plane = 0; plane < 6; ++plane) {
-        if (planeValue(clip, plane) < 0.0) code |= 1u << plane;
-    }
-    return code;
-}
-
 ClipPolygon::ClipPolygon(int attributeCount) : k_(static_cast<std::size_t>(attributeCount)) {}
 
 void ClipPolygon::reset() {

@@ -3,6 +3,9 @@
 // vertex positions already in clip space -> frustum test and homogeneous clipping ->
 // perspective divide and viewport mapping -> back-face culling -> scanline fill.
 // Used for the camera image and for every shadow-map view.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <cstdint>
 #include <vector>
 
@@ -70,11 +73,15 @@ struct TransformedVertices {
         clip.resize(positions.size());
         outcodes.resize(positions.size());
         screen.resize(positions.size());
-        for (std::size_t i = 0; i < positions.size(); ++i) {
-            clip[i] = clipFromWorld * Vec4(positions[i], 1.0);
-            outcodes[i] = clipOutcode(clip[i]);
-            if (outcodes[i] == 0) screen[i] = viewport.map(clip[i], nullptr);
-        }
+        // Each vertex on its own: the result does not depend on how the range is split.
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 8192),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                                  clip[i] = clipFromWorld * Vec4(positions[i], 1.0);
+                                  outcodes[i] = clipOutcode(clip[i]);
+                                  if (outcodes[i] == 0) screen[i] = viewport.map(clip[i], nullptr);
+                              }
+                          });
     }
 };
 

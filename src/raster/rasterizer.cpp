@@ -1,5 +1,6 @@
 #include "snell/raster/rasterizer.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -183,6 +184,7 @@ struct MeshSetup {
 // Shadow maps: one per direct light, over every mesh that blocks light.
 std::vector<std::unique_ptr<ShadowMap>> renderShadowMaps(const FrameSetup& frame,
                                                          const std::vector<RasterMesh>& meshes,
+                                                         const BoundingSphere& bounds,
                                                          const RasterOptions& options,
                                                          tbb::task_arena& arena) {
     std::vector<std::unique_ptr<ShadowMap>> maps(frame.lights.size());
@@ -201,7 +203,7 @@ std::vector<std::unique_ptr<ShadowMap>> renderShadowMaps(const FrameSetup& frame
             std::vector<bool> castsHere = casts;
             for (std::size_t m = 0; m < meshes.size(); ++m)
                 if (meshes[m].object == frame.lightObject[l]) castsHere[m] = false;
-            maps[l] = std::make_unique<ShadowMap>(*frame.lights[l], meshes, castsHere,
+            maps[l] = std::make_unique<ShadowMap>(*frame.lights[l], meshes, castsHere, bounds,
                                                   options.shadowMaps);
         });
     });
@@ -214,10 +216,8 @@ struct CameraProjection {
     double zNear, zFar;
 };
 
-CameraProjection cameraProjection(const ProjectiveCamera& camera,
-                                  const std::vector<RasterMesh>& meshes,
+CameraProjection cameraProjection(const ProjectiveCamera& camera, const BoundingSphere& bounds,
                                   const RasterOptions& options) {
-    const BoundingSphere bounds = boundingSphere(meshes);
     const double distance = glm::length(bounds.center - camera.position);
     const double zFar =
         options.zFar > 0.0 ? options.zFar : (distance + bounds.radius) * 1.01 + 1e-6;
@@ -360,48 +360,77 @@ void faceColors(const FrameSetup& frame, const RasterMesh& mesh, tbb::task_arena
 // terminator rule of shading/direct_light.h treats those as smooth).
 void smoothFaces(const RasterMesh& mesh, MeshSetup& setup) {
     setup.smooth.resize(mesh.triangles.size());
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-        const glm::uvec3 tri = mesh.triangles[t];
-        const Vec3& nf = mesh.faceNormals[t];
-        setup.smooth[t] =
-            mesh.normals[tri.x] != nf || mesh.normals[tri.y] != nf || mesh.normals[tri.z] != nf;
-    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.triangles.size(), 16384),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                              const glm::uvec3 tri = mesh.triangles[t];
+                              const Vec3& nf = mesh.faceNormals[t];
+                              setup.smooth[t] = mesh.normals[tri.x] != nf ||
+                                                mesh.normals[tri.y] != nf ||
+                                                mesh.normals[tri.z] != nf;
+                          }
+                      });
 }
 
 // Binning, in triangle order. Triangles entirely outside the frustum and back faces of
 // one-sided meshes are dropped here, once, rather than in every band; the counts are made
-// here too, so they do not depend on the number of bands.
+// here too, so they do not depend on the number of bands. Chunks of triangles are binned in
+// parallel and their lists joined in chunk order: the same lists as one pass in order.
 void binTriangles(const RasterMesh& mesh, int bandCount, int bandHeight, int height,
                   MeshSetup& setup, RasterStats& stats) {
-    setup.bins.assign(static_cast<std::size_t>(bandCount), {});
+    const auto bands = static_cast<std::size_t>(bandCount);
     const auto& codes = setup.vertices.outcodes;
     const auto& sv = setup.vertices.screen;
     stats.triangles += static_cast<long long>(mesh.triangles.size());
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-        const glm::uvec3 tri = mesh.triangles[t];
-        const std::uint32_t c0 = codes[tri.x], c1 = codes[tri.y], c2 = codes[tri.z];
-        int firstBand = 0, lastBand = bandCount - 1;
-        if (c0 & c1 & c2) {
-            ++stats.outside;
-            continue;
-        }
-        if ((c0 | c1 | c2) == 0) {
-            if (setup.cull == Cull::BackFaces &&
-                !(raster_detail::signedArea(sv[tri.x], sv[tri.y], sv[tri.z]) < 0.0)) {
-                ++stats.culled;
+    constexpr std::size_t kChunk = 32768;
+    const std::size_t chunks = (mesh.triangles.size() + kChunk - 1) / kChunk;
+    struct ChunkBins {
+        std::vector<std::vector<std::uint32_t>> bins;
+        long long outside = 0, culled = 0;
+    };
+    std::vector<ChunkBins> chunkBins(chunks);
+    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t chunk) {
+        ChunkBins& out = chunkBins[chunk];
+        out.bins.resize(bands);
+        const std::size_t end = std::min(mesh.triangles.size(), (chunk + 1) * kChunk);
+        for (std::size_t t = chunk * kChunk; t < end; ++t) {
+            const glm::uvec3 tri = mesh.triangles[t];
+            const std::uint32_t c0 = codes[tri.x], c1 = codes[tri.y], c2 = codes[tri.z];
+            int firstBand = 0, lastBand = bandCount - 1;
+            if (c0 & c1 & c2) {
+                ++out.outside;
                 continue;
             }
-            const double yMin = std::min({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
-            const double yMax = std::max({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
-            const int rowBegin = std::max(0, static_cast<int>(std::ceil(yMin - 0.5)));
-            const int rowEnd = std::min(height, static_cast<int>(std::ceil(yMax - 0.5)));
-            if (rowBegin >= rowEnd) continue;  // between two rows of pixel centres
-            firstBand = rowBegin / bandHeight;
-            lastBand = (rowEnd - 1) / bandHeight;
+            if ((c0 | c1 | c2) == 0) {
+                if (setup.cull == Cull::BackFaces &&
+                    !(raster_detail::signedArea(sv[tri.x], sv[tri.y], sv[tri.z]) < 0.0)) {
+                    ++out.culled;
+                    continue;
+                }
+                const double yMin = std::min({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
+                const double yMax = std::max({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
+                const int rowBegin = std::max(0, static_cast<int>(std::ceil(yMin - 0.5)));
+                const int rowEnd = std::min(height, static_cast<int>(std::ceil(yMax - 0.5)));
+                if (rowBegin >= rowEnd) continue;  // between two rows of pixel centres
+                firstBand = rowBegin / bandHeight;
+                lastBand = (rowEnd - 1) / bandHeight;
+            }
+            for (int b = firstBand; b <= lastBand; ++b)
+                out.bins[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(t));
         }
-        for (int b = firstBand; b <= lastBand; ++b)
-            setup.bins[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(t));
+    });
+    setup.bins.assign(bands, {});
+    for (const ChunkBins& c : chunkBins) {
+        stats.outside += c.outside;
+        stats.culled += c.culled;
     }
+    tbb::parallel_for(std::size_t{0}, bands, [&](std::size_t b) {
+        std::size_t size = 0;
+        for (const ChunkBins& c : chunkBins) size += c.bins[b].size();
+        std::vector<std::uint32_t>& bin = setup.bins[b];
+        bin.reserve(size);
+        for (const ChunkBins& c : chunkBins) bin.insert(bin.end(), c.bins[b].begin(), c.bins[b].end());
+    });
 }
 
 // The fragment shaders. `visibility(l)` is light l's shadow-map value at the fragment.
@@ -501,14 +530,17 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     const int lightCount = frame.lightCount();
 
     auto stageStart = std::chrono::steady_clock::now();
+    const BoundingSphere bounds =
+        arena.execute([&] { return meshes.empty() ? BoundingSphere{} : boundingSphere(meshes); });
     const std::vector<std::unique_ptr<ShadowMap>> shadowMaps =
-        renderShadowMaps(frame, meshes, options, arena);
+        renderShadowMaps(frame, meshes, bounds, options, arena);
     for (const auto& map : shadowMaps)
         if (map) stats.shadowViews += static_cast<int>(map->views().size());
     stats.shadowSeconds = secondsSince(stageStart);
-    stageStart = std::chrono::steady_clock::now();
+    const auto drawStart = std::chrono::steady_clock::now();
+    stageStart = drawStart;
 
-    const CameraProjection projection = cameraProjection(camera, meshes, options);
+    const CameraProjection projection = cameraProjection(camera, bounds, options);
     const Mat4& clipFromWorld = projection.clipFromWorld;
     const Mat4 worldFromClip = glm::inverse(clipFromWorld);
     const Viewport screen{width, height};
@@ -520,19 +552,26 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     const int bandCount = std::max(1, std::min(height / 8, 8 * arena.max_concurrency()));
     const int bandHeight = (height + bandCount - 1) / bandCount;
 
+    // Vertex stage, then triangle setup (culling and binning), each mesh in turn.
     std::vector<MeshSetup> setups(meshes.size());
     for (std::size_t m = 0; m < meshes.size(); ++m) {
         const RasterMesh& mesh = meshes[m];
         MeshSetup& setup = setups[m];
-        setup.vertices.transform(clipFromWorld, mesh.positions, screen);
+        arena.execute([&] { setup.vertices.transform(clipFromWorld, mesh.positions, screen); });
         const bool singleSided = options.backFaceCulling && !frame.material(mesh).doubleSided;
         setup.cull = singleSided || isOneSided(mesh, camera.position, options) ? Cull::BackFaces
                                                                                : Cull::None;
         vertexAttributes(frame, mesh, shading, arena, setup);
         if (shading == Shading::Flat) faceColors(frame, mesh, arena, setup);
-        if (shading == Shading::Phong) smoothFaces(mesh, setup);
-        binTriangles(mesh, bandCount, bandHeight, height, setup, stats);
+        if (shading == Shading::Phong) arena.execute([&] { smoothFaces(mesh, setup); });
     }
+    stats.vertexSeconds = secondsSince(stageStart);
+    stageStart = std::chrono::steady_clock::now();
+    for (std::size_t m = 0; m < meshes.size(); ++m)
+        arena.execute(
+            [&] { binTriangles(meshes[m], bandCount, bandHeight, height, setups[m], stats); });
+    stats.setupSeconds = secondsSince(stageStart);
+    stageStart = std::chrono::steady_clock::now();
 
     // Fill and shade, band by band.
     result.image = Image(width, height);
@@ -554,15 +593,19 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     std::vector<std::vector<CoverageFragment>> coverage(decals ? pixelCount : 0);
     std::vector<Color> opaqueColors(decals ? pixelCount : 0);
     // Pixels no triangle covers show what escapes there: the background or the environment.
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const Color escaped =
-                scene.environment ? escapedRadiance(scene, camera.ray(x + 0.5, y + 0.5).direction,
-                                                    pixelCorners(camera, x, y))
-                                  : scene.background;
-            result.image.set(x, y, escaped);
-            if (decals) opaqueColors[static_cast<std::size_t>(y) * width + x] = escaped;
-        }
+    arena.execute([&] {
+        tbb::parallel_for(0, height, [&](int y) {
+            for (int x = 0; x < width; ++x) {
+                const Color escaped =
+                    scene.environment
+                        ? escapedRadiance(scene, camera.ray(x + 0.5, y + 0.5).direction,
+                                          pixelCorners(camera, x, y))
+                        : scene.background;
+                result.image.set(x, y, escaped);
+                if (decals) opaqueColors[static_cast<std::size_t>(y) * width + x] = escaped;
+            }
+        });
+    });
     std::vector<PipelineStats> bandStats(static_cast<std::size_t>(bandCount));
 
     auto drawBand = [&](int band) {
@@ -663,7 +706,8 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     stats.culled += total.culled;  // clipped back faces, counted in the first band
     stats.clipped = total.clipped;
     stats.fragments = total.fragments;
-    stats.drawSeconds = secondsSince(stageStart);
+    stats.fragmentSeconds = secondsSince(stageStart);
+    stats.drawSeconds = secondsSince(drawStart);
     return result;
 }
 

@@ -65,44 +65,62 @@ long long scanTriangle(const ScreenVertex (&input)[3], int k, bool perspective, 
     if (side == 0.0) return 0;
     const bool shortEdgesLeft = side < 0.0;
 
+    const int rowBegin = std::max({0, firstRow, static_cast<int>(std::ceil(y0 - 0.5))});
+    const int rowEnd = std::min({height, endRow, static_cast<int>(std::ceil(y2 - 0.5))});
+    if (rowBegin >= rowEnd) return 0;
+
+    // The vertex values are gathered only once a span is known to be non-empty: most
+    // triangles of a dense mesh cover no pixel centre at all, and the rows they cross cost
+    // only the two x crossings. The values then come out of the same operations as if
+    // they had been gathered first.
     const std::size_t m = static_cast<std::size_t>(k) + 2;
     double* values = scratch.values.data();
-    for (int i = 0; i < 3; ++i) {
-        double* out = values + i * m;
-        const double scale = perspective ? v[i]->invW : 1.0;
-        out[0] = v[i]->z;
-        out[1] = v[i]->invW;
-        for (int a = 0; a < k; ++a) out[2 + a] = v[i]->attributes[a] * scale;
-    }
+    bool gathered = false;
+    auto gather = [&] {
+        for (int i = 0; i < 3; ++i) {
+            double* out = values + i * m;
+            const double scale = perspective ? v[i]->invW : 1.0;
+            out[0] = v[i]->z;
+            out[1] = v[i]->invW;
+            for (int a = 0; a < k; ++a) out[2 + a] = v[i]->attributes[a] * scale;
+        }
+        gathered = true;
+    };
     const double* value[3] = {values, values + m, values + 2 * m};
     double* edgeA = scratch.edgeA.data();
     double* edgeB = scratch.edgeB.data();
     double* pixel = scratch.pixel.data();
 
-    // x and values where scanline ys crosses the edge from vertex `top` to vertex `bottom`.
-    auto crossEdge = [&](int top, int bottom, double ys, double* out) {
-        const double t = (ys - v[top]->y) / (v[bottom]->y - v[top]->y);  // (y_s - y_1)/(y_2 - y_1)
+    // Where scanline ys crosses the edge from vertex `top` to vertex `bottom`: the parameter
+    // t = (y_s - y_1)/(y_2 - y_1), then x and the values at t.
+    auto edgeParameter = [&](int top, int bottom, double ys) {
+        return (ys - v[top]->y) / (v[bottom]->y - v[top]->y);
+    };
+    auto edgeX = [&](int top, int bottom, double t) {
+        return v[top]->x - (v[top]->x - v[bottom]->x) * t;
+    };
+    auto edgeValues = [&](int top, int bottom, double t, double* out) {
         const double* a = value[top];
         const double* b = value[bottom];
         for (std::size_t i = 0; i < m; ++i) out[i] = a[i] - (a[i] - b[i]) * t;
-        return v[top]->x - (v[top]->x - v[bottom]->x) * t;
     };
 
-    const int rowBegin = std::max({0, firstRow, static_cast<int>(std::ceil(y0 - 0.5))});
-    const int rowEnd = std::min({height, endRow, static_cast<int>(std::ceil(y2 - 0.5))});
     long long fragments = 0;
     for (int row = rowBegin; row < rowEnd; ++row) {
         const double ys = row + 0.5;
-        double* longValues = shortEdgesLeft ? edgeB : edgeA;
-        double* shortValues = shortEdgesLeft ? edgeA : edgeB;
-        const double xLong = crossEdge(0, 2, ys, longValues);
-        const double xShort =
-            ys < y1 ? crossEdge(0, 1, ys, shortValues) : crossEdge(1, 2, ys, shortValues);
+        const int shortTop = ys < y1 ? 0 : 1, shortBottom = ys < y1 ? 1 : 2;
+        const double tLong = edgeParameter(0, 2, ys);
+        const double tShort = edgeParameter(shortTop, shortBottom, ys);
+        const double xLong = edgeX(0, 2, tLong);
+        const double xShort = edgeX(shortTop, shortBottom, tShort);
         const double xa = shortEdgesLeft ? xShort : xLong;
         const double xb = shortEdgesLeft ? xLong : xShort;
         const int colBegin = std::max(0, static_cast<int>(std::ceil(xa - 0.5)));
         const int colEnd = std::min(width, static_cast<int>(std::ceil(xb - 0.5)));
         if (colBegin >= colEnd) continue;
+        if (!gathered) gather();
+        edgeValues(0, 2, tLong, shortEdgesLeft ? edgeB : edgeA);
+        edgeValues(shortTop, shortBottom, tShort, shortEdgesLeft ? edgeA : edgeB);
         const double span = xb - xa;
         for (int col = colBegin; col < colEnd; ++col) {
             const double s = (xb - (col + 0.5)) / span;  // (x_b - x_p) / (x_b - x_a)

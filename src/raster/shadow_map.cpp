@@ -1,6 +1,8 @@
 #include "snell/raster/shadow_map.h"
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <limits>
@@ -59,8 +61,11 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
         const RasterMesh& mesh = meshes[m];
         vertices.transform(view.clipFromWorld, mesh.positions, viewport);
         depth.resize(mesh.positions.size());
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-            depth[i] = view.depthOf(mesh.positions[i]);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 8192),
+                          [&](const tbb::blocked_range<std::size_t>& range) {
+                              for (std::size_t i = range.begin(); i != range.end(); ++i)
+                                  depth[i] = view.depthOf(mesh.positions[i]);
+                          });
         // Both faces are drawn: the normal offset, not culling, keeps surfaces from
         // shadowing themselves, and open meshes have no back to rely on.
         drawTriangles(
@@ -81,27 +86,47 @@ double DepthView::depthOf(const Vec3& p) const {
 }
 
 BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes) {
-    Vec3 lo(kInfinity), hi(-kInfinity);
+    // Minima and maxima are exact in any order, so the parallel reductions give the bounds
+    // a serial loop would.
+    using Extent = std::pair<Vec3, Vec3>;
+    Extent box{Vec3(kInfinity), Vec3(-kInfinity)};
     for (const RasterMesh& m : meshes) {
-        for (const Vec3& p : m.positions) {
-            lo = glm::min(lo, p);
-            hi = glm::max(hi, p);
-        }
+        const Extent meshBox = tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, m.positions.size(), 16384), box,
+            [&](const tbb::blocked_range<std::size_t>& range, Extent b) {
+                for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                    b.first = glm::min(b.first, m.positions[i]);
+                    b.second = glm::max(b.second, m.positions[i]);
+                }
+                return b;
+            },
+            [](const Extent& a, const Extent& b) {
+                return Extent{glm::min(a.first, b.first), glm::max(a.second, b.second)};
+            });
+        box = meshBox;
     }
+    const Vec3 lo = box.first, hi = box.second;
     if (!(lo.x <= hi.x)) return {};
     BoundingSphere s;
     s.center = 0.5 * (lo + hi);
     for (const RasterMesh& m : meshes)
-        for (const Vec3& p : m.positions) s.radius = std::max(s.radius, glm::length(p - s.center));
+        s.radius = tbb::parallel_reduce(
+            tbb::blocked_range<std::size_t>(0, m.positions.size(), 16384), s.radius,
+            [&](const tbb::blocked_range<std::size_t>& range, double radius) {
+                for (std::size_t i = range.begin(); i != range.end(); ++i)
+                    radius = std::max(radius, glm::length(m.positions[i] - s.center));
+                return radius;
+            },
+            [](double a, double b) { return std::max(a, b); });
     return s;
 }
 
 ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
-                     const std::vector<bool>& castsShadow, const ShadowMapOptions& options)
+                     const std::vector<bool>& castsShadow, const BoundingSphere& bounds,
+                     const ShadowMapOptions& options)
     : options_(options) {
     SNELL_CHECK(light.type() != LightType::Ambient);
     SNELL_CHECK(options.size >= 2);
-    const BoundingSphere bounds = boundingSphere(meshes);
     const SpotLight* spot = light.as<SpotLight>();
     if (const auto* distant = light.as<DistantLight>()) {
         // Orthographic, along the beam, covering the bounding sphere.

@@ -16,7 +16,12 @@
 namespace snell {
 
 // Bit i set when the point is outside frustum plane i (order: -x, +x, -y, +y, near, far).
-std::uint32_t clipOutcode(const Vec4& clip);
+// Inline: the vertex stage calls it for every vertex of every view.
+inline std::uint32_t clipOutcode(const Vec4& clip) {
+    return (clip.w + clip.x < 0.0 ? 1u : 0u) | (clip.w - clip.x < 0.0 ? 2u : 0u) |
+           (clip.w + clip.y < 0.0 ? 4u : 0u) | (clip.w - clip.y < 0.0 ? 8u : 0u) |
+           (clip.w + clip.z < 0.0 ? 16u : 0u) | (clip.w - clip.z < 0.0 ? 32u : 0u);
+}
 
 class ClipPolygon {
   public:

@@ -56,7 +56,13 @@ struct RasterStats {
     long long clipped = 0;    // crossed a frustum plane and were clipped
     long long fragments = 0;  // covered pixels generated, before the depth test
     int shadowViews = 0;      // depth images rendered from lights
-    double tessellateSeconds = 0, shadowSeconds = 0, drawSeconds = 0;
+    // Wall-clock seconds by stage (a frame is shadowSeconds + drawSeconds):
+    double tessellateSeconds = 0;  // scene to triangles (renderRaster(scene, options) only)
+    double shadowSeconds = 0;      // every shadow-map view, depth only
+    double vertexSeconds = 0;      // camera transform, outcodes, per-vertex attributes
+    double setupSeconds = 0;       // per-triangle culling and binning into bands of rows
+    double fragmentSeconds = 0;    // background, scan conversion, depth test, shading
+    double drawSeconds = 0;        // the camera image: vertex + setup + fragments
     double frameSeconds() const { return shadowSeconds + drawSeconds; }
 };
 

@@ -40,11 +40,20 @@ struct DepthView {
     }
 };
 
+// The centre and radius of a sphere around every mesh vertex.
+struct BoundingSphere {
+    Vec3 center{0.0};
+    double radius = 0.0;
+};
+BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes);
+
 class ShadowMap {
   public:
-    // Renders the views of `light` (not ambient) over every mesh that casts shadows.
+    // Renders the views of `light` (not ambient) over every mesh that casts shadows;
+    // `bounds` is boundingSphere(meshes), computed once for all lights.
     ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
-              const std::vector<bool>& castsShadow, const ShadowMapOptions& options);
+              const std::vector<bool>& castsShadow, const BoundingSphere& bounds,
+              const ShadowMapOptions& options);
 
     // 1 when p (on a surface with unit geometric normal ng facing the light) is lit, else 0.
     double visibility(const Vec3& p, const Vec3& ng) const;
@@ -58,12 +67,5 @@ class ShadowMap {
     bool cube_ = false;
     std::vector<DepthView> views_;
 };
-
-// The centre and radius of a sphere around every mesh vertex.
-struct BoundingSphere {
-    Vec3 center{0.0};
-    double radius = 0.0;
-};
-BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes);
 
 }  // namespace snell

@@ -529,16 +529,21 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     const FrameSetup frame(scene, camera);
     const int lightCount = frame.lightCount();
 
+    // The bounds of every vertex (near and far planes of every view) count to the vertex stage.
     auto stageStart = std::chrono::steady_clock::now();
     const BoundingSphere bounds =
         arena.execute([&] { return meshes.empty() ? BoundingSphere{} : boundingSphere(meshes); });
+    const double boundsSeconds = secondsSince(stageStart);
+    stageStart = std::chrono::steady_clock::now();
     const std::vector<std::unique_ptr<ShadowMap>> shadowMaps =
         renderShadowMaps(frame, meshes, bounds, options, arena);
     for (const auto& map : shadowMaps)
         if (map) stats.shadowViews += static_cast<int>(map->views().size());
     stats.shadowSeconds = secondsSince(stageStart);
-    const auto drawStart = std::chrono::steady_clock::now();
-    stageStart = drawStart;
+    const auto drawStart = std::chrono::steady_clock::now() -
+                           std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                               std::chrono::duration<double>(boundsSeconds));
+    stageStart = std::chrono::steady_clock::now();
 
     const CameraProjection projection = cameraProjection(camera, bounds, options);
     const Mat4& clipFromWorld = projection.clipFromWorld;
@@ -565,7 +570,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         if (shading == Shading::Flat) faceColors(frame, mesh, arena, setup);
         if (shading == Shading::Phong) arena.execute([&] { smoothFaces(mesh, setup); });
     }
-    stats.vertexSeconds = secondsSince(stageStart);
+    stats.vertexSeconds = boundsSeconds + secondsSince(stageStart);
     stageStart = std::chrono::steady_clock::now();
     for (std::size_t m = 0; m < meshes.size(); ++m)
         arena.execute(

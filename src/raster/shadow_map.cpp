@@ -47,34 +47,127 @@ DepthView perspectiveView(const Vec3& eye, const Vec3& axis, const Vec3& up, dou
     return view;
 }
 
+// A vertex of a depth-only view inside the frustum: its screen position and the two values
+// the scanline interpolates, 1/w and depth/w (scanline.h, perspective mode).
+struct DepthVertex {
+    double x = 0, y = 0;      // pixels, y down
+    double invW = 0;          // 1 / w_clip
+    double depthOverW = 0;    // DepthView::depthOf / w_clip
+};
+
+// Fills one screen triangle into the view's depth image, keeping the nearest depth. The same
+// operations, in the same order, as scanTriangle (scanline.h) with the depth as the one
+// perspective-correct attribute, so the map is the one the general pipeline draws; what is
+// left out is what a depth map does not read (NDC z, attribute buffers, the fragment count).
+void scanDepth(const DepthVertex& a, const DepthVertex& b, const DepthVertex& c, DepthView& view) {
+    const DepthVertex* v[3] = {&a, &b, &c};
+    auto above = [](const DepthVertex* p, const DepthVertex* q) {
+        return p->y < q->y || (p->y == q->y && p->x < q->x);
+    };
+    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    if (above(v[2], v[1])) std::swap(v[1], v[2]);
+    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    const double y0 = v[0]->y, y1 = v[1]->y, y2 = v[2]->y;
+    if (!(y2 > y0)) return;
+    const double side = (v[1]->x - v[0]->x) * (y2 - y0) - (y1 - y0) * (v[2]->x - v[0]->x);
+    if (side == 0.0) return;
+    const bool shortEdgesLeft = side < 0.0;
+    const int size = view.size;
+    const int rowBegin = std::max(0, static_cast<int>(std::ceil(y0 - 0.5)));
+    const int rowEnd = std::min(size, static_cast<int>(std::ceil(y2 - 0.5)));
+    for (int row = rowBegin; row < rowEnd; ++row) {
+        const double ys = row + 0.5;
+        const DepthVertex* shortTop = ys < y1 ? v[0] : v[1];
+        const DepthVertex* shortBottom = ys < y1 ? v[1] : v[2];
+        const double tLong = (ys - v[0]->y) / (v[2]->y - v[0]->y);
+        const double tShort = (ys - shortTop->y) / (shortBottom->y - shortTop->y);
+        const double xLong = v[0]->x - (v[0]->x - v[2]->x) * tLong;
+        const double xShort = shortTop->x - (shortTop->x - shortBottom->x) * tShort;
+        const double xa = shortEdgesLeft ? xShort : xLong;
+        const double xb = shortEdgesLeft ? xLong : xShort;
+        const int colBegin = std::max(0, static_cast<int>(std::ceil(xa - 0.5)));
+        const int colEnd = std::min(size, static_cast<int>(std::ceil(xb - 0.5)));
+        if (colBegin >= colEnd) continue;
+        // 1/w and depth/w where the row crosses the long and the short edge.
+        const double longInvW = v[0]->invW - (v[0]->invW - v[2]->invW) * tLong;
+        const double longDepth = v[0]->depthOverW - (v[0]->depthOverW - v[2]->depthOverW) * tLong;
+        const double shortInvW = shortTop->invW - (shortTop->invW - shortBottom->invW) * tShort;
+        const double shortDepth =
+            shortTop->depthOverW - (shortTop->depthOverW - shortBottom->depthOverW) * tShort;
+        const double invWA = shortEdgesLeft ? shortInvW : longInvW;
+        const double invWB = shortEdgesLeft ? longInvW : shortInvW;
+        const double depthA = shortEdgesLeft ? shortDepth : longDepth;
+        const double depthB = shortEdgesLeft ? longDepth : shortDepth;
+        const double span = xb - xa;
+        float* out = view.depth.data() + static_cast<std::size_t>(row) * size;
+        for (int col = colBegin; col < colEnd; ++col) {
+            const double t = (xb - (col + 0.5)) / span;  // (x_b - x_p) / (x_b - x_a)
+            const double invW = invWB - (invWB - invWA) * t;
+            const double depthOverW = depthB - (depthB - depthA) * t;
+            const double w = 1.0 / invW;
+            out[col] = std::min(out[col], static_cast<float>(depthOverW * w));
+        }
+    }
+}
+
 void render(DepthView& view, const std::vector<RasterMesh>& meshes,
             const std::vector<bool>& castsShadow) {
     view.depth.assign(static_cast<std::size_t>(view.size) * view.size,
                       std::numeric_limits<float>::infinity());
     const Viewport viewport{view.size, view.size};
+    std::vector<DepthVertex> vertices;
+    std::vector<std::uint32_t> outcodes;
+    // Triangles that cross a frustum plane go through the general pipeline one at a time,
+    // with their three vertices transformed again (the same bits).
     PipelineScratch scratch(1);
     PipelineStats stats;
-    raster_detail::TransformedVertices vertices;
-    std::vector<double> depth;
+    raster_detail::TransformedVertices corners;
+    corners.clip.resize(3);
+    corners.outcodes.resize(3);
+    corners.screen.resize(3);
+    const std::vector<glm::uvec3> cornerTriangle = {glm::uvec3(0, 1, 2)};
+    double cornerDepths[3];
+    auto keepNearest = [&](int x, int y, double, const double* a, int, bool) {
+        float& stored = view.depth[static_cast<std::size_t>(y) * view.size + x];
+        stored = std::min(stored, static_cast<float>(a[0]));
+    };
     for (std::size_t m = 0; m < meshes.size(); ++m) {
         if (!castsShadow[m]) continue;
         const RasterMesh& mesh = meshes[m];
-        vertices.transform(view.clipFromWorld, mesh.positions, viewport);
-        depth.resize(mesh.positions.size());
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, mesh.positions.size(), 8192),
+        const std::size_t n = mesh.positions.size();
+        vertices.resize(n);
+        outcodes.resize(n);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),
                           [&](const tbb::blocked_range<std::size_t>& range) {
-                              for (std::size_t i = range.begin(); i != range.end(); ++i)
-                                  depth[i] = view.depthOf(mesh.positions[i]);
+                              for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                                  const Vec4 clip = view.clipFromWorld * Vec4(mesh.positions[i], 1.0);
+                                  outcodes[i] = clipOutcode(clip);
+                                  if (outcodes[i] != 0) continue;
+                                  const auto s = viewport.map(clip, nullptr);
+                                  vertices[i] = {s.x, s.y, s.invW,
+                                                 view.depthOf(mesh.positions[i]) * s.invW};
+                              }
                           });
         // Both faces are drawn: the normal offset, not culling, keeps surfaces from
-        // shadowing themselves, and open meshes have no back to rely on.
-        drawTriangles(
-            vertices, mesh.triangles, mesh.triangles.size(), [](std::size_t i) { return i; },
-            depth.data(), nullptr, 1, true, Cull::None, viewport, scratch, stats,
-            [&](int x, int y, double, const double* a, int, bool) {
-                float& stored = view.depth[static_cast<std::size_t>(y) * view.size + x];
-                stored = std::min(stored, static_cast<float>(a[0]));
-            });
+        // shadowing themselves, and open meshes have no back to rely on. The nearest depth
+        // does not depend on the order the triangles are drawn in.
+        for (const glm::uvec3& tri : mesh.triangles) {
+            const std::uint32_t c0 = outcodes[tri.x], c1 = outcodes[tri.y], c2 = outcodes[tri.z];
+            if (c0 & c1 & c2) continue;
+            if ((c0 | c1 | c2) == 0) {
+                scanDepth(vertices[tri.x], vertices[tri.y], vertices[tri.z], view);
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) {
+                const Vec3& p = mesh.positions[tri[k]];
+                corners.clip[static_cast<std::size_t>(k)] = view.clipFromWorld * Vec4(p, 1.0);
+                corners.outcodes[static_cast<std::size_t>(k)] = outcodes[tri[k]];
+                cornerDepths[k] = view.depthOf(p);
+            }
+            drawTriangles(
+                corners, cornerTriangle, 1, [](std::size_t i) { return i; }, cornerDepths,
+                nullptr, 1, true, Cull::None, viewport, scratch, stats, keepNearest);
+        }
     }
 }
 

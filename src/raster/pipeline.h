@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "scanline.h"
@@ -61,12 +62,36 @@ inline double signedArea(const ScreenVertex& a, const ScreenVertex& b, const Scr
     return (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
 }
 
+// An array whose elements start uninitialised, for buffers the vertex stage writes in full
+// before anything reads them: a std::vector would first zero the tens of megabytes a
+// million-vertex mesh needs, every frame and every shadow view. Grows, never shrinks.
+template <typename T>
+class VertexBuffer {
+  public:
+    void resize(std::size_t n) {
+        if (n > capacity_) {
+            data_ = std::make_unique_for_overwrite<T[]>(n);
+            capacity_ = n;
+        }
+        size_ = n;
+    }
+    std::size_t size() const { return size_; }
+    T* data() { return data_.get(); }
+    const T* data() const { return data_.get(); }
+    T& operator[](std::size_t i) { return data_[i]; }
+    const T& operator[](std::size_t i) const { return data_[i]; }
+
+  private:
+    std::unique_ptr<T[]> data_;
+    std::size_t size_ = 0, capacity_ = 0;
+};
+
 // The vertex stage's output for one vertex list: clip positions, frustum outcodes, and
 // the screen position of every vertex inside the frustum.
 struct TransformedVertices {
-    std::vector<Vec4> clip;
-    std::vector<std::uint32_t> outcodes;
-    std::vector<ScreenVertex> screen;  // valid where outcodes[i] == 0
+    VertexBuffer<Vec4> clip;
+    VertexBuffer<std::uint32_t> outcodes;
+    VertexBuffer<ScreenVertex> screen;  // valid where outcodes[i] == 0
 
     void transform(const Mat4& clipFromWorld, const std::vector<Vec3>& positions,
                    const Viewport& viewport) {

@@ -173,7 +173,8 @@ int attributeCount(Shading shading, int lights) {
 
 struct MeshSetup {
     TransformedVertices vertices;
-    std::vector<double> front, back;    // attributes per vertex; back empty when shared or unused
+    raster_detail::VertexBuffer<double> front;  // attributes per vertex, every one written
+    std::vector<double> back;                   // the back side's; empty when shared or unused
     std::vector<Color> faceColors;      // flat: per (triangle, side), 1 + lights colours
     std::vector<std::uint8_t> smooth;   // phong: vertex normals differ from the face normal
     VertexUvDerivatives uvDerivatives;  // gouraud with a relief: dpdu, dpdv per vertex

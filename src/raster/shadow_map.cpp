@@ -50,9 +50,9 @@ DepthView perspectiveView(const Vec3& eye, const Vec3& axis, const Vec3& up, dou
 // A vertex of a depth-only view inside the frustum: its screen position and the two values
 // the scanline interpolates, 1/w and depth/w (scanline.h, perspective mode).
 struct DepthVertex {
-    double x = 0, y = 0;      // pixels, y down
-    double invW = 0;          // 1 / w_clip
-    double depthOverW = 0;    // DepthView::depthOf / w_clip
+    double x, y;        // pixels, y down
+    double invW;        // 1 / w_clip
+    double depthOverW;  // DepthView::depthOf / w_clip
 };
 
 // Fills one screen triangle into the view's depth image, keeping the nearest depth. The same
@@ -115,8 +115,8 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
     view.depth.assign(static_cast<std::size_t>(view.size) * view.size,
                       std::numeric_limits<float>::infinity());
     const Viewport viewport{view.size, view.size};
-    std::vector<DepthVertex> vertices;
-    std::vector<std::uint32_t> outcodes;
+    raster_detail::VertexBuffer<DepthVertex> vertices;
+    raster_detail::VertexBuffer<std::uint32_t> outcodes;
     // Triangles that cross a frustum plane go through the general pipeline one at a time,
     // with their three vertices transformed again (the same bits).
     PipelineScratch scratch(1);

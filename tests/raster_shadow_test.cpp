@@ -155,5 +155,56 @@ TEST(RasterShadowInterpolation, ScreenInterpolationDoesNotMoveShadows) {
     EXPECT_LE(differing, 4);   // a few pixels at most, at the shadow's edge
 }
 
+
+// The image and the counts do not depend on the thread count: the rows are cut into a
+// different number of bands (8 per thread), the triangles binned in parallel chunks and the
+// shadow views' vertices transformed in parallel, and every pixel must still come out with the
+// same bits. A dense sphere mesh next to a point light crosses all six cube faces (clipped
+// triangles, and clusters of vertices some faces skip), a spot light adds a perspective map.
+TEST(RasterThreads, ImageDoesNotDependOnTheThreadCount) {
+    const nlohmann::json scene = {
+        {"camera",
+         {{"position", {0, 1.5, 4.5}}, {"target", {0, 0.8, 0}}, {"width", 160}, {"height", 120}}},
+        {"reflection_model", "lecture"},
+        {"materials",
+         {{"floor", {{"ka", 0.2}, {"kd", 0.7}}},
+          {"clay", {{"ka", 0.2}, {"kd", {0.8, 0.35, 0.2}}, {"ks", 0.5}, {"n", 40}}}}},
+        {"objects",
+         nlohmann::json::array(
+             {{{"type", "quad"}, {"size", {10, 10}}, {"material", "floor"}},
+              {{"type", "mesh"},
+               {"material", "clay"},
+               {"generate", {{"shape", "sphere"}, {"rings", 40}, {"segments", 81}}},
+               {"transform", {{"translate", {0, 1.0, 0}}}}}})},
+        {"lights",
+         nlohmann::json::array(
+             {{{"type", "ambient"}, {"intensity", 0.1}},
+              {{"type", "point"}, {"position", {1.4, 1.6, 0.9}}},
+              {{"type", "spot"},
+               {"position", {-2, 4, 2}},
+               {"direction", {0.45, -1, -0.5}},
+               {"cutoff", 30}}})}};
+    const Scene s = parseScene(scene.dump(), "threads.json");
+    RasterOptions options;
+    options.shadowMaps.size = 256;
+    options.threads = 1;
+    const RasterResult one = renderRaster(s, options);
+    options.threads = 3;
+    const RasterResult three = renderRaster(s, options);
+    int differing = 0, dark = 0;
+    for (int y = 0; y < one.image.height; ++y)
+        for (int x = 0; x < one.image.width; ++x) {
+            differing += one.image.at(x, y) != three.image.at(x, y);
+            // Floor pixels the two lights miss show only its ambient term, Ka Ia = 0.02.
+            dark += std::abs(one.image.at(x, y).r - 0.02) < 1e-6;
+        }
+    EXPECT_EQ(differing, 0);
+    EXPECT_GT(dark, 100);  // shadows are in the picture
+    EXPECT_EQ(one.stats.fragments, three.stats.fragments);
+    EXPECT_EQ(one.stats.culled, three.stats.culled);
+    EXPECT_EQ(one.stats.clipped, three.stats.clipped);
+    EXPECT_GT(one.stats.culled, 1000);  // the far half of the sphere's 6400 triangles
+}
+
 }  // namespace
 }  // namespace snell

@@ -47,6 +47,9 @@ DepthView perspectiveView(const Vec3& eye, const Vec3& axis, const Vec3& up, dou
     return view;
 }
 
+// Two doubles in one register (GCC and Clang vector extensions): lane by lane IEEE arithmetic.
+using Double2 = double __attribute__((vector_size(16)));
+
 // A vertex of a depth-only view inside the frustum: its screen position and the two values
 // the scanline interpolates, 1/w and depth/w (scanline.h, perspective mode).
 struct DepthVertex {
@@ -99,19 +102,81 @@ void scanDepth(const DepthVertex& a, const DepthVertex& b, const DepthVertex& c,
         const double depthA = shortEdgesLeft ? shortDepth : longDepth;
         const double depthB = shortEdgesLeft ? longDepth : shortDepth;
         const double span = xb - xa;
+        const double invWStep = invWB - invWA, depthStep = depthB - depthA;
         float* out = view.depth.data() + static_cast<std::size_t>(row) * size;
-        for (int col = colBegin; col < colEnd; ++col) {
+        // Two texels at a time (SSE2 on x86-64): each lane does the scalar operations below,
+        // so the stored depths are the same; the long spans of a floor halve their divisions.
+        int col = colBegin;
+        for (; col + 1 < colEnd; col += 2) {
+            const Double2 centre = {static_cast<double>(col) + 0.5,
+                                    static_cast<double>(col + 1) + 0.5};
+            const Double2 t = (xb - centre) / span;
+            const Double2 invW = invWB - invWStep * t;
+            const Double2 depthOverW = depthB - depthStep * t;
+            const Double2 w = 1.0 / invW;
+            const Double2 depth = depthOverW * w;
+            out[col] = std::min(out[col], static_cast<float>(depth[0]));
+            out[col + 1] = std::min(out[col + 1], static_cast<float>(depth[1]));
+        }
+        for (; col < colEnd; ++col) {
             const double t = (xb - (col + 0.5)) / span;  // (x_b - x_p) / (x_b - x_a)
-            const double invW = invWB - (invWB - invWA) * t;
-            const double depthOverW = depthB - (depthB - depthA) * t;
+            const double invW = invWB - invWStep * t;
+            const double depthOverW = depthB - depthStep * t;
             const double w = 1.0 / invW;
             out[col] = std::min(out[col], static_cast<float>(depthOverW * w));
         }
     }
 }
 
+// Runs of kClusterSize consecutive vertices and the box around each, computed once per light:
+// a view whose frustum a whole run lies outside of skips transforming it (most of a cube
+// map's six faces see none of a mesh that fills one of them).
+constexpr std::size_t kClusterSize = 256;
+struct VertexClusters {
+    std::vector<Vec3> lo, hi;
+};
+
+VertexClusters vertexClusters(const RasterMesh& mesh) {
+    const std::size_t count = (mesh.positions.size() + kClusterSize - 1) / kClusterSize;
+    VertexClusters c;
+    c.lo.resize(count);
+    c.hi.resize(count);
+    tbb::parallel_for(std::size_t{0}, count, [&](std::size_t k) {
+        Vec3 lo(kInfinity), hi(-kInfinity);
+        const std::size_t end = std::min(mesh.positions.size(), (k + 1) * kClusterSize);
+        for (std::size_t i = k * kClusterSize; i < end; ++i) {
+            lo = glm::min(lo, mesh.positions[i]);
+            hi = glm::max(hi, mesh.positions[i]);
+        }
+        c.lo[k] = lo;
+        c.hi[k] = hi;
+    });
+    return c;
+}
+
+// The one frustum plane (an outcode bit) that every point of the box is outside of, or 0.
+// Plane values are affine in the world position, so the box's corners bound them; the margin
+// (1e-7 of the corners' magnitude, against rounding of about 1e-15) makes sure every vertex
+// inside the box also computes as outside, so its true outcode has this bit.
+std::uint32_t boxOutsidePlane(const Mat4& clipFromWorld, const Vec3& lo, const Vec3& hi) {
+    std::uint32_t all = 0x3f;
+    for (int corner = 0; corner < 8 && all; ++corner) {
+        const Vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y,
+                     (corner & 4) ? hi.z : lo.z);
+        const Vec4 c = clipFromWorld * Vec4(p, 1.0);
+        const double margin =
+            1e-7 * (std::abs(c.x) + std::abs(c.y) + std::abs(c.z) + std::abs(c.w));
+        const double values[6] = {c.w + c.x, c.w - c.x, c.w + c.y, c.w - c.y, c.w + c.z, c.w - c.z};
+        std::uint32_t outside = 0;
+        for (int plane = 0; plane < 6; ++plane)
+            if (values[plane] < -margin) outside |= 1u << plane;
+        all &= outside;
+    }
+    return all & (~all + 1);  // its lowest bit
+}
+
 void render(DepthView& view, const std::vector<RasterMesh>& meshes,
-            const std::vector<bool>& castsShadow) {
+            const std::vector<bool>& castsShadow, const std::vector<VertexClusters>& clusters) {
     view.depth.assign(static_cast<std::size_t>(view.size) * view.size,
                       std::numeric_limits<float>::infinity());
     const Viewport viewport{view.size, view.size};
@@ -137,17 +202,30 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
         const std::size_t n = mesh.positions.size();
         vertices.resize(n);
         outcodes.resize(n);
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 8192),
-                          [&](const tbb::blocked_range<std::size_t>& range) {
-                              for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                                  const Vec4 clip = view.clipFromWorld * Vec4(mesh.positions[i], 1.0);
-                                  outcodes[i] = clipOutcode(clip);
-                                  if (outcodes[i] != 0) continue;
-                                  const auto s = viewport.map(clip, nullptr);
-                                  vertices[i] = {s.x, s.y, s.invW,
-                                                 view.depthOf(mesh.positions[i]) * s.invW};
-                              }
-                          });
+        // A vertex of a cluster outside the frustum gets that plane's bit only: a part of its
+        // true outcode, which is all the triangle loop below needs to reject or clip.
+        const VertexClusters& cluster = clusters[m];
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, cluster.lo.size(), 16),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+                for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                    const std::size_t begin = k * kClusterSize;
+                    const std::size_t end = std::min(n, begin + kClusterSize);
+                    const std::uint32_t outside =
+                        boxOutsidePlane(view.clipFromWorld, cluster.lo[k], cluster.hi[k]);
+                    if (outside) {
+                        std::fill(&outcodes[begin], &outcodes[begin] + (end - begin), outside);
+                        continue;
+                    }
+                    for (std::size_t i = begin; i < end; ++i) {
+                        const Vec4 clip = view.clipFromWorld * Vec4(mesh.positions[i], 1.0);
+                        outcodes[i] = clipOutcode(clip);
+                        if (outcodes[i] != 0) continue;
+                        const auto s = viewport.map(clip, nullptr);
+                        vertices[i] = {s.x, s.y, s.invW, view.depthOf(mesh.positions[i]) * s.invW};
+                    }
+                }
+            });
         // Both faces are drawn: the normal offset, not culling, keeps surfaces from
         // shadowing themselves, and open meshes have no back to rely on. The nearest depth
         // does not depend on the order the triangles are drawn in.
@@ -158,10 +236,13 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
                 scanDepth(vertices[tri.x], vertices[tri.y], vertices[tri.z], view);
                 continue;
             }
+            // The true outcodes (a skipped cluster stored part of them); drawTriangles
+            // rejects the triangle if they share a plane, as it would have.
             for (int k = 0; k < 3; ++k) {
                 const Vec3& p = mesh.positions[tri[k]];
-                corners.clip[static_cast<std::size_t>(k)] = view.clipFromWorld * Vec4(p, 1.0);
-                corners.outcodes[static_cast<std::size_t>(k)] = outcodes[tri[k]];
+                const auto c = static_cast<std::size_t>(k);
+                corners.clip[c] = view.clipFromWorld * Vec4(p, 1.0);
+                corners.outcodes[c] = clipOutcode(corners.clip[c]);
                 cornerDepths[k] = view.depthOf(p);
             }
             drawTriangles(
@@ -251,8 +332,11 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
             views_.push_back(
                 perspectiveView(position_, axes[f], ups[f], radians(90.0), faceSize, bounds));
     }
+    std::vector<VertexClusters> clusters(meshes.size());
+    for (std::size_t m = 0; m < meshes.size(); ++m)
+        if (castsShadow[m]) clusters[m] = vertexClusters(meshes[m]);
     tbb::parallel_for(std::size_t{0}, views_.size(),
-                      [&](std::size_t i) { render(views_[i], meshes, castsShadow); });
+                      [&](std::size_t i) { render(views_[i], meshes, castsShadow, clusters); });
 }
 
 const DepthView& ShadowMap::viewFor(const Vec3& p) const {

@@ -235,7 +235,8 @@ int runRasterBench(const BenchArgs& args) {
     auto bench = [&](bool shadows) {
         RasterOptions o = options;
         o.shadows = shadows;
-        std::vector<double> frame, cpu, shadow, vertex, setup, fragment;
+        std::vector<double> frame, cpu, shadow, vertex, setup, fragment, shadowCpu, vertexCpu,
+            setupCpu, fragmentCpu;
         RasterStats last;
         for (int i = 0; i < args.repeats; ++i) {
             const double cpuStart = cpuSeconds();
@@ -247,6 +248,10 @@ int runRasterBench(const BenchArgs& args) {
             vertex.push_back(r.stats.vertexSeconds);
             setup.push_back(r.stats.setupSeconds);
             fragment.push_back(r.stats.fragmentSeconds);
+            shadowCpu.push_back(r.stats.shadowCpuSeconds);
+            vertexCpu.push_back(r.stats.vertexCpuSeconds);
+            setupCpu.push_back(r.stats.setupCpuSeconds);
+            fragmentCpu.push_back(r.stats.fragmentCpuSeconds);
         }
         const double ms = 1e3 * median(frame);
         std::printf(
@@ -254,11 +259,15 @@ int runRasterBench(const BenchArgs& args) {
             "triangles/s\n"
             "  stages (median ms): shadow maps %.1f over %d views, vertex %.1f, setup %.1f, "
             "fragments %.1f\n"
+            "  stages (median CPU ms, all threads): shadow maps %.1f, vertex %.1f, setup %.1f, "
+            "fragments %.1f\n"
             "  %lld culled, %lld clipped, %lld outside, %lld fragments\n",
             shadows ? "with shadows" : "no shadows", ms, args.repeats,
             1e3 * *std::min_element(frame.begin(), frame.end()), 1e3 * median(cpu),
             triangles / median(frame) * 1e-6, 1e3 * median(shadow), last.shadowViews,
-            1e3 * median(vertex), 1e3 * median(setup), 1e3 * median(fragment), last.culled,
+            1e3 * median(vertex), 1e3 * median(setup), 1e3 * median(fragment),
+            1e3 * median(shadowCpu), 1e3 * median(vertexCpu), 1e3 * median(setupCpu),
+            1e3 * median(fragmentCpu), last.culled,
             last.clipped, last.outside, last.fragments);
         return median(frame);
     };

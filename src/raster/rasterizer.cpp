@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <ctime>
 #include <limits>
 #include <memory>
 
@@ -50,6 +51,13 @@ namespace {
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// CPU seconds used so far by every thread of the process.
+double processCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // The rasterizer's stand-in for each area light (docs/raster.md): a point light at the
@@ -532,15 +540,20 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
 
     // The bounds of every vertex (near and far planes of every view) count to the vertex stage.
     auto stageStart = std::chrono::steady_clock::now();
+    double cpuStart = processCpuSeconds();
     const BoundingSphere bounds =
         arena.execute([&] { return meshes.empty() ? BoundingSphere{} : boundingSphere(meshes); });
     const double boundsSeconds = secondsSince(stageStart);
+    const double boundsCpuSeconds = processCpuSeconds() - cpuStart;
     stageStart = std::chrono::steady_clock::now();
+    cpuStart = processCpuSeconds();
     const std::vector<std::unique_ptr<ShadowMap>> shadowMaps =
         renderShadowMaps(frame, meshes, bounds, options, arena);
     for (const auto& map : shadowMaps)
         if (map) stats.shadowViews += static_cast<int>(map->views().size());
     stats.shadowSeconds = secondsSince(stageStart);
+    stats.shadowCpuSeconds = processCpuSeconds() - cpuStart;
+    cpuStart = processCpuSeconds();
     const auto drawStart = std::chrono::steady_clock::now() -
                            std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                std::chrono::duration<double>(boundsSeconds));
@@ -572,12 +585,16 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         if (shading == Shading::Phong) arena.execute([&] { smoothFaces(mesh, setup); });
     }
     stats.vertexSeconds = boundsSeconds + secondsSince(stageStart);
+    stats.vertexCpuSeconds = boundsCpuSeconds + processCpuSeconds() - cpuStart;
     stageStart = std::chrono::steady_clock::now();
+    cpuStart = processCpuSeconds();
     for (std::size_t m = 0; m < meshes.size(); ++m)
         arena.execute(
             [&] { binTriangles(meshes[m], bandCount, bandHeight, height, setups[m], stats); });
     stats.setupSeconds = secondsSince(stageStart);
+    stats.setupCpuSeconds = processCpuSeconds() - cpuStart;
     stageStart = std::chrono::steady_clock::now();
+    cpuStart = processCpuSeconds();
 
     // Fill and shade, band by band.
     result.image = Image(width, height);
@@ -713,6 +730,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     stats.clipped = total.clipped;
     stats.fragments = total.fragments;
     stats.fragmentSeconds = secondsSince(stageStart);
+    stats.fragmentCpuSeconds = processCpuSeconds() - cpuStart;
     stats.drawSeconds = secondsSince(drawStart);
     return result;
 }

@@ -64,6 +64,10 @@ struct RasterStats {
     double fragmentSeconds = 0;    // background, scan conversion, depth test, shading
     double drawSeconds = 0;        // the camera image: vertex + setup + fragments
     double frameSeconds() const { return shadowSeconds + drawSeconds; }
+    // The same stages in CPU seconds of the whole process (every thread's work): on a shared
+    // machine these vary less than the wall clock.
+    double shadowCpuSeconds = 0, vertexCpuSeconds = 0, setupCpuSeconds = 0,
+           fragmentCpuSeconds = 0;
 };
 
 struct RasterResult {

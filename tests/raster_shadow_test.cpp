@@ -155,7 +155,6 @@ TEST(RasterShadowInterpolation, ScreenInterpolationDoesNotMoveShadows) {
     EXPECT_LE(differing, 4);   // a few pixels at most, at the shadow's edge
 }
 
-
 // The image and the counts do not depend on the thread count: the rows are cut into a
 // different number of bands (8 per thread), the triangles binned in parallel chunks and the
 // shadow views' vertices transformed in parallel, and every pixel must still come out with the
@@ -169,21 +168,18 @@ TEST(RasterThreads, ImageDoesNotDependOnTheThreadCount) {
         {"materials",
          {{"floor", {{"ka", 0.2}, {"kd", 0.7}}},
           {"clay", {{"ka", 0.2}, {"kd", {0.8, 0.35, 0.2}}, {"ks", 0.5}, {"n", 40}}}}},
-        {"objects",
-         nlohmann::json::array(
-             {{{"type", "quad"}, {"size", {10, 10}}, {"material", "floor"}},
-              {{"type", "mesh"},
-               {"material", "clay"},
-               {"generate", {{"shape", "sphere"}, {"rings", 40}, {"segments", 81}}},
-               {"transform", {{"translate", {0, 1.0, 0}}}}}})},
-        {"lights",
-         nlohmann::json::array(
-             {{{"type", "ambient"}, {"intensity", 0.1}},
-              {{"type", "point"}, {"position", {1.4, 1.6, 0.9}}},
-              {{"type", "spot"},
-               {"position", {-2, 4, 2}},
-               {"direction", {0.45, -1, -0.5}},
-               {"cutoff", 30}}})}};
+        {"objects", nlohmann::json::array(
+                        {{{"type", "quad"}, {"size", {10, 10}}, {"material", "floor"}},
+                         {{"type", "mesh"},
+                          {"material", "clay"},
+                          {"generate", {{"shape", "sphere"}, {"rings", 40}, {"segments", 81}}},
+                          {"transform", {{"translate", {0, 1.0, 0}}}}}})},
+        {"lights", nlohmann::json::array({{{"type", "ambient"}, {"intensity", 0.1}},
+                                          {{"type", "point"}, {"position", {1.4, 1.6, 0.9}}},
+                                          {{"type", "spot"},
+                                           {"position", {-2, 4, 2}},
+                                           {"direction", {0.45, -1, -0.5}},
+                                           {"cutoff", 30}}})}};
     const Scene s = parseScene(scene.dump(), "threads.json");
     RasterOptions options;
     options.shadowMaps.size = 256;

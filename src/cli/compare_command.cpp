@@ -4,8 +4,8 @@
 // against the ray tracer on the same scene.
 #include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -267,8 +267,7 @@ int runRasterBench(const BenchArgs& args) {
             triangles / median(frame) * 1e-6, 1e3 * median(shadow), last.shadowViews,
             1e3 * median(vertex), 1e3 * median(setup), 1e3 * median(fragment),
             1e3 * median(shadowCpu), 1e3 * median(vertexCpu), 1e3 * median(setupCpu),
-            1e3 * median(fragmentCpu), last.culled,
-            last.clipped, last.outside, last.fragments);
+            1e3 * median(fragmentCpu), last.culled, last.clipped, last.outside, last.fragments);
         return median(frame);
     };
     // --no-shadows times the frame without shadow maps only; otherwise both are timed.

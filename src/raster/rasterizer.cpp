@@ -183,9 +183,9 @@ struct MeshSetup {
     TransformedVertices vertices;
     raster_detail::VertexBuffer<double> front;  // attributes per vertex, every one written
     std::vector<double> back;                   // the back side's; empty when shared or unused
-    std::vector<Color> faceColors;      // flat: per (triangle, side), 1 + lights colours
-    std::vector<std::uint8_t> smooth;   // phong: vertex normals differ from the face normal
-    VertexUvDerivatives uvDerivatives;  // gouraud with a relief: dpdu, dpdv per vertex
+    std::vector<Color> faceColors;              // flat: per (triangle, side), 1 + lights colours
+    std::vector<std::uint8_t> smooth;           // phong: vertex normals differ from the face normal
+    VertexUvDerivatives uvDerivatives;          // gouraud with a relief: dpdu, dpdv per vertex
     Cull cull = Cull::None;
     std::vector<std::vector<std::uint32_t>> bins;  // triangles per band of rows, in order
 };
@@ -438,7 +438,8 @@ void binTriangles(const RasterMesh& mesh, int bandCount, int bandHeight, int hei
         for (const ChunkBins& c : chunkBins) size += c.bins[b].size();
         std::vector<std::uint32_t>& bin = setup.bins[b];
         bin.reserve(size);
-        for (const ChunkBins& c : chunkBins) bin.insert(bin.end(), c.bins[b].begin(), c.bins[b].end());
+        for (const ChunkBins& c : chunkBins)
+            bin.insert(bin.end(), c.bins[b].begin(), c.bins[b].end());
     });
 }
 

@@ -26,10 +26,10 @@ namespace snell::raster_detail {
 // No default member values: the vertex stage writes every field of every vertex it keeps,
 // and its buffers of a million vertices are not zeroed first (pipeline.h, VertexBuffer).
 struct ScreenVertex {
-    double x, y;                   // pixels, y down
-    double z;                      // NDC depth in [-1, 1] (affine in screen space)
-    double invW;                   // 1 / w_clip
-    const double* attributes;      // K values
+    double x, y;               // pixels, y down
+    double z;                  // NDC depth in [-1, 1] (affine in screen space)
+    double invW;               // 1 / w_clip
+    const double* attributes;  // K values
 };
 
 // Scratch memory for one thread: the vertex values and the two edge values of a row.

@@ -246,8 +246,8 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
                 cornerDepths[k] = view.depthOf(p);
             }
             drawTriangles(
-                corners, cornerTriangle, 1, [](std::size_t i) { return i; }, cornerDepths,
-                nullptr, 1, true, Cull::None, viewport, scratch, stats, keepNearest);
+                corners, cornerTriangle, 1, [](std::size_t i) { return i; }, cornerDepths, nullptr,
+                1, true, Cull::None, viewport, scratch, stats, keepNearest);
         }
     }
 }

@@ -66,8 +66,7 @@ struct RasterStats {
     double frameSeconds() const { return shadowSeconds + drawSeconds; }
     // The same stages in CPU seconds of the whole process (every thread's work): on a shared
     // machine these vary less than the wall clock.
-    double shadowCpuSeconds = 0, vertexCpuSeconds = 0, setupCpuSeconds = 0,
-           fragmentCpuSeconds = 0;
+    double shadowCpuSeconds = 0, vertexCpuSeconds = 0, setupCpuSeconds = 0, fragmentCpuSeconds = 0;
 };
 
 struct RasterResult {

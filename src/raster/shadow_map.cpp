@@ -154,7 +154,7 @@ VertexClusters vertexClusters(const RasterMesh& mesh) {
     return c;
 }
 
-// The one frustum plane (an outcode bit) that every point of the box is outside of, or 0.
+// The frustum planes (outcode bits) that every point of the box is outside of, or 0.
 // Plane values are affine in the world position, so the box's corners bound them; the margin
 // (1e-7 of the corners' magnitude, against rounding of about 1e-15) makes sure every vertex
 // inside the box also computes as outside, so its true outcode has this bit.
@@ -172,7 +172,7 @@ std::uint32_t boxOutsidePlane(const Mat4& clipFromWorld, const Vec3& lo, const V
             if (values[plane] < -margin) outside |= 1u << plane;
         all &= outside;
     }
-    return all & (~all + 1);  // its lowest bit
+    return all;
 }
 
 void render(DepthView& view, const std::vector<RasterMesh>& meshes,
@@ -202,9 +202,10 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
         const std::size_t n = mesh.positions.size();
         vertices.resize(n);
         outcodes.resize(n);
-        // A vertex of a cluster outside the frustum gets that plane's bit only: a part of its
-        // true outcode, which is all the triangle loop below needs to reject or clip.
+        // A vertex of a cluster outside the frustum gets the cluster's planes only: a part of
+        // its true outcode, which is all the triangle loop below needs to reject or clip.
         const VertexClusters& cluster = clusters[m];
+        std::vector<std::uint32_t> clusterOutside(cluster.lo.size());
         tbb::parallel_for(
             tbb::blocked_range<std::size_t>(0, cluster.lo.size(), 16),
             [&](const tbb::blocked_range<std::size_t>& range) {
@@ -213,6 +214,7 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
                     const std::size_t end = std::min(n, begin + kClusterSize);
                     const std::uint32_t outside =
                         boxOutsidePlane(view.clipFromWorld, cluster.lo[k], cluster.hi[k]);
+                    clusterOutside[k] = outside;
                     if (outside) {
                         std::fill(&outcodes[begin], &outcodes[begin] + (end - begin), outside);
                         continue;
@@ -226,6 +228,10 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
                     }
                 }
             });
+        // Every cluster outside one same plane: every triangle would be rejected.
+        std::uint32_t outsideAll = 0x3f;
+        for (const std::uint32_t outside : clusterOutside) outsideAll &= outside;
+        if (outsideAll != 0 && !clusterOutside.empty()) continue;
         // Both faces are drawn: the normal offset, not culling, keeps surfaces from
         // shadowing themselves, and open meshes have no back to rely on. The nearest depth
         // does not depend on the order the triangles are drawn in.

@@ -388,6 +388,70 @@ TEST(Decal, OpacityTextureAlphaCutsTheDecalOut) {
     }
 }
 
+// A 4 x 1 PNG, white, of alphas 0.2, 0.4, 0.6, 0.8 left to right.
+std::string writeAlphaRamp(const std::string& folder) {
+    const std::string path = folder + "/ramp.png";
+    std::vector<unsigned char> texels;
+    for (unsigned char a : {51, 102, 153, 204}) texels.insert(texels.end(), {255, 255, 255, a});
+    auto out = OIIO::ImageOutput::create(path);
+    OIIO::ImageSpec spec(4, 1, 4, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    EXPECT_TRUE(out && out->open(path, spec));
+    EXPECT_TRUE(out->write_image(OIIO::TypeDesc::UINT8, texels.data()));
+    out->close();
+    return path;
+}
+
+TEST(Decal, OpacityCutoffMakesCoverageAllOrNothingInEveryRenderer) {
+    // opacity_cutoff 0.5 (glTF's MASK): the ramp's texels 0.2 and 0.4 (s < 0.5) are cut out
+    // and show the wall exactly, 0.6 and 0.8 (s > 0.5) show the decal exactly, as if opaque;
+    // Monte Carlo too, whose sample of a cut-out is never random.
+    const std::string folder = test::makeTempDir();
+    DecalSetup setup;
+    setup.decalExtra = R"("opacity_cutoff": 0.5, "opacity": {"texture": "image", "file": ")" +
+                       writeAlphaRamp(folder) + R"(", "filter": "point", "wrap": "clamp"})";
+    Scene scene = parseScene(decalScene(setup), folder + "/decal.json");
+    decodeTextures(scene);
+    EXPECT_EQ(scene.materials[1].opacityCutoff, 0.5);
+    const Accel accel(scene);
+    const PathTracer tracer(scene, accel);
+    const ProjectiveCamera camera(scene.camera);
+    Image traced(64, 48);
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+            SampleStream stream(5, static_cast<std::uint64_t>(y * 64 + x), 0);
+            PathContext context;
+            traced.set(x, y,
+                       tracer.radiance(camera.position, camera.ray(x + 0.5, y + 0.5).direction,
+                                       stream, context));
+        }
+    const Quad& decal = scene.objects[1].quad;
+    for (const Image& image : {test::renderWhittedScene(scene, 2), rasterImage(scene), traced}) {
+        int wrong = 0, kept = 0, cut = 0;
+        for (int y = 0; y < 48; ++y)
+            for (int x = 0; x < 64; ++x) {
+                if (insideDecal(scene, x, y) != 1) continue;
+                const double s = quadCoordinates(scene, decal, x, y).x;
+                if (std::abs(s - 0.5) < 1e-6) continue;
+                wrong += image.at(x, y) != Color(glm::vec3(s > 0.5 ? kDecal : kBase));
+                (s > 0.5 ? kept : cut) += 1;
+            }
+        EXPECT_GT(kept, 100);
+        EXPECT_GT(cut, 100);
+        EXPECT_EQ(wrong, 0);
+    }
+    // A constant opacity against the cutoff: 0.6 >= 0.5 is opaque, 0.4 is absent.
+    for (const double opacity : {0.6, 0.4}) {
+        setup.decalExtra = "\"opacity_cutoff\": 0.5, \"opacity\": " + std::to_string(opacity);
+        const Scene constant = parseScene(decalScene(setup), "decal.json");
+        EXPECT_EQ(constant.materials[1].partlyTransparent(), opacity < 0.5);
+        const Counts n = countColours(constant, test::renderWhittedScene(constant, 2),
+                                      opacity > 0.5 ? kDecal : kBase);
+        EXPECT_EQ(n.decalWrong, 0) << opacity;
+        EXPECT_EQ(n.baseWrong, 0) << opacity;
+    }
+}
+
 TEST(Decal, SceneKeysAreChecked) {
     auto load = [](const std::string& objectKey, const std::string& materialKey) {
         return parseScene(R"({"materials": {"m": {"kd": 0.5)" + materialKey +
@@ -401,6 +465,11 @@ TEST(Decal, SceneKeysAreChecked) {
     EXPECT_THROW(load(", \"priority\": \"high\"", ""), UserError);
     EXPECT_THROW(load("", ", \"opacity\": 1.5"), UserError);
     EXPECT_THROW(load("", ", \"opacity\": -0.1"), UserError);
+    EXPECT_EQ(load("", R"(, "opacity": 0.3, "opacity_cutoff": 0.25)").materials[0].opacityCutoff,
+              0.25);
+    EXPECT_THROW(load("", R"(, "opacity_cutoff": 0.5)"), UserError);  // nothing to threshold
+    EXPECT_THROW(load("", R"(, "opacity": 0.3, "opacity_cutoff": 1.5)"), UserError);
+    EXPECT_THROW(load("", R"(, "opacity": 0.3, "opacity_cutoff": "half")"), UserError);
     EXPECT_THROW(load("", R"(, "opacity": {"texture": "checker", "colors": [0, 1]})"), UserError);
 }
 

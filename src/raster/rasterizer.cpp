@@ -468,14 +468,24 @@ double longestEdge(const RasterMesh& mesh, int triangle) {
     return std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
 }
 
-// materialOpacity at a fragment (its uv only where an opacity texture reads it).
+// materialOpacity at a fragment (its uv only where an opacity texture reads it). The vertex
+// alpha comes from the scene's mesh: the raster mesh keeps its triangles in order.
 double fragmentOpacity(const FrameSetup& frame, const RasterMesh& mesh, const Material& material,
                        const Vec3& p, int triangle, int x, int y) {
     if (!material.partlyTransparent()) return 1.0;
-    if (material.opacityTexture < 0) return material.opacity;
     ShadingPoint point = pointWithNormal(p, mesh.faceNormals[static_cast<std::size_t>(triangle)]);
     point.hasSurfaceFrame = false;
-    fragmentSurfaceFrame(frame, mesh, triangle, x, y, point);
+    if (material.opacityTexture >= 0) fragmentSurfaceFrame(frame, mesh, triangle, x, y, point);
+    const Object& object = frame.scene.objects[static_cast<std::size_t>(mesh.object)];
+    if (material.opacityFromVertexAlpha && object.shape == ShapeType::Mesh &&
+        !object.mesh.alphas.empty()) {
+        const glm::uvec3 tri = object.mesh.triangles[static_cast<std::size_t>(triangle)];
+        const Vec2 b = triangleBarycentric({object.mesh.positions[tri.x],
+                                            object.mesh.positions[tri.y],
+                                            object.mesh.positions[tri.z]},
+                                           p);
+        point.vertexAlpha = meshVertexAlpha(object.mesh, triangle, b);
+    }
     return materialOpacity(material, point, frame.shading);
 }
 

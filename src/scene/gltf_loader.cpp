@@ -169,16 +169,28 @@ struct Importer {
         }
         // The uv set the material's textures read; glTF's (s, t) has t down the image,
         // snell's v points up (textures/texture.h): v = 1 - t.
-        const std::string texcoord =
-            "TEXCOORD_" + std::to_string(materials->texCoordSet(p.material));
+        const int uvSet = materials->texCoordSet(p.material);
+        const std::string texcoord = "TEXCOORD_" + std::to_string(uvSet);
         if (auto it = p.attributes.find(texcoord); it != p.attributes.end()) {
             const std::vector<double> uvs = accessors.readFloats(it->second, {texcoord, where});
             m.uvs.reserve(vertexCount);
             for (std::size_t i = 0; i < vertexCount; ++i)
                 m.uvs.push_back(Vec2(uvs[2 * i], 1.0 - uvs[2 * i + 1]));
+        } else if (uvSet > 0) {
+            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
+                 ": its material's textures read " + texcoord +
+                 ", which the primitive does not have; the textures cannot be placed");
+        }
+        // COLOR_0's alpha is coverage under alphaMode BLEND and MASK only (glTF 2.0, "Alpha
+        // Coverage"); OPAQUE ignores it, and so does MASK with a cutoff of 0.
+        bool alphaCoverage = false;
+        if (p.material >= 0 && p.material < static_cast<int>(model.materials.size())) {
+            const tinygltf::Material& g = model.materials[static_cast<std::size_t>(p.material)];
+            alphaCoverage =
+                g.alphaMode == "BLEND" || (g.alphaMode == "MASK" && g.alphaCutoff > 0.0);
         }
         if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end())
-            m.colors = readVertexColors(it->second, vertexCount, where);
+            readVertexColors(it->second, vertexCount, where, m, alphaCoverage);
         // TANGENT: xyz a direction (transformed as one), w the handedness, which a mirroring
         // transform flips (the bitangent w cross(n, t) must follow the transform too).
         if (auto it = p.attributes.find("TANGENT"); it != p.attributes.end()) {
@@ -217,6 +229,9 @@ struct Importer {
             return;
         }
         object.material = sceneMaterial(p.material);
+        if (!m.alphas.empty())
+            out.scene.materials[static_cast<std::size_t>(object.material)]
+                .opacityFromVertexAlpha = true;
         out.scene.objects.push_back(std::move(object));
     }
 
@@ -238,19 +253,27 @@ struct Importer {
         }
     }
 
-    // COLOR_0, VEC3 or VEC4 (alpha not used), float or normalised unsigned byte/short: linear
-    // RGB multiplying the base colour (glTF 2.0, "Meshes").
-    std::vector<Color> readVertexColors(int accessor, std::size_t vertexCount,
-                                        const std::string& where) const {
+    // COLOR_0, VEC3 or VEC4, float or normalised unsigned byte/short: linear RGB multiplying
+    // the base colour (glTF 2.0, "Meshes") into mesh.colors; a VEC4's alpha into mesh.alphas
+    // when `alphaCoverage` (the material's alphaMode reads it) and some vertex is below 1.
+    void readVertexColors(int accessor, std::size_t vertexCount, const std::string& where,
+                          Mesh& mesh, bool alphaCoverage) const {
         const std::vector<double> values = accessors.readFloats(accessor, {"COLOR_0", where});
         const std::size_t components = values.size() / vertexCount;
-        std::vector<Color> colors;
-        colors.reserve(vertexCount);
+        mesh.colors.reserve(vertexCount);
         for (std::size_t i = 0; i < vertexCount; ++i)
-            colors.push_back(glm::clamp(Color(values[components * i], values[components * i + 1],
-                                              values[components * i + 2]),
-                                        0.0, 1.0));
-        return colors;
+            mesh.colors.push_back(glm::clamp(Color(values[components * i],
+                                                   values[components * i + 1],
+                                                   values[components * i + 2]),
+                                             0.0, 1.0));
+        if (components != 4 || !alphaCoverage) return;
+        std::vector<double> alphas(vertexCount);
+        bool translucent = false;
+        for (std::size_t i = 0; i < vertexCount; ++i) {
+            alphas[i] = std::clamp(values[4 * i + 3], 0.0, 1.0);
+            translucent = translucent || alphas[i] < 1.0;
+        }
+        if (translucent) mesh.alphas = std::move(alphas);
     }
 
     // Every camera instance becomes an entry of Scene::cameras, in node-walk order; the

@@ -216,12 +216,39 @@ int MaterialReader::addTexture(const TextureRef& ref, const std::string& origin,
         spec.uvOffset = Vec2(offset.x + std::sin(rotation) * scale.y,
                              1.0 - offset.y - std::cos(rotation) * scale.y);
     }
-    const int uvSet = ref.uvSet();
-    if (uvSet > 1)
-        warn(origin + ": TEXCOORD_" + std::to_string(uvSet) +
-             " not supported (only TEXCOORD_0 and TEXCOORD_1), the texture reads TEXCOORD_0");
+    if (ref.uvSet() < 0)
+        warn(origin + ": texCoord " + std::to_string(ref.uvSet()) +
+             " is not a uv set, the texture reads TEXCOORD_0");
     textures_.push_back(std::move(spec));
     return static_cast<int>(textures_.size()) - 1;
+}
+
+// glTF 2.0 "Alpha Coverage": the alpha of baseColorFactor x baseColorTexture x COLOR_0 is
+// the coverage under BLEND (blended) and MASK (1 where >= alphaCutoff, default 0.5, else 0);
+// OPAQUE ignores it. The coverage is snell's opacity (docs/scene-format.md, "opacity"): the
+// base colour's own texture, read for its alpha channel, and COLOR_0's alpha on the meshes
+// (opacityFromVertexAlpha, set by the loader where a mesh has one).
+void MaterialReader::readAlphaMode(const tinygltf::Material& g, const std::string& label,
+                                   Material& m) {
+    if (g.alphaMode == "OPAQUE") return;
+    if (g.alphaMode != "BLEND" && g.alphaMode != "MASK") {
+        warn("material \"" + label + "\": alphaMode \"" + g.alphaMode +
+             "\" is not OPAQUE, MASK or BLEND; rendered opaque");
+        return;
+    }
+    const std::vector<double>& factor = g.pbrMetallicRoughness.baseColorFactor;
+    m.opacity = factor.size() == 4 ? std::clamp(factor[3], 0.0, 1.0) : 1.0;
+    m.opacityTexture = m.texture(ColorSlot::BaseColor);
+    if (g.alphaMode == "MASK") {
+        // A cutoff of 0 or below keeps every point (alpha >= 0): opaque.
+        const double cutoff = std::min(g.alphaCutoff, 1.0);
+        if (!(cutoff > 0.0)) {
+            m.opacity = 1.0;
+            m.opacityTexture = -1;
+            return;
+        }
+        m.opacityCutoff = cutoff;
+    }
 }
 
 int MaterialReader::texCoordSet(int index) {
@@ -238,7 +265,7 @@ int MaterialReader::texCoordSet(int index) {
     int set = -1;
     for (const TextureRef& ref : refs) {
         if (ref.index < 0) continue;
-        const int s = ref.uvSet() == 1 ? 1 : 0;
+        const int s = std::max(ref.uvSet(), 0);  // any TEXCOORD_n the file has
         if (set < 0) {
             set = s;
         } else if (s != set) {
@@ -313,9 +340,7 @@ Material MaterialReader::convert(int index) {
                                  where + ".normalTexture", TextureColorspace::Linear, -1);
         t >= 0)
         m.relief = {ReliefMethod::NormalMap, t, g->normalTexture.scale};
-    if (g->alphaMode != "OPAQUE")
-        warn("material \"" + label + "\": alphaMode " + g->alphaMode +
-             " not supported, rendered opaque");
+    readAlphaMode(*g, label, m);
 
     const tinygltf::Value* transmissionExt = extension(g->extensions, "KHR_materials_transmission");
     const double transmission =
@@ -374,6 +399,9 @@ Material MaterialReader::convert(int index) {
     out.emission = m.emission;
     out.textures = Material::noTextures();
     out.textures[static_cast<std::size_t>(ColorSlot::Emission)] = m.texture(ColorSlot::Emission);
+    out.opacity = m.opacity;
+    out.opacityTexture = m.opacityTexture;
+    out.opacityCutoff = m.opacityCutoff;
     // Base colour x transmission texture (R) tint the transmitted light.
     if (transmissionTexture.index >= 0) {
         const int t = addTexture(transmissionTexture, where + ".transmissionTexture",

@@ -15,6 +15,7 @@
 namespace tinygltf {
 class Model;
 struct Image;
+struct Material;
 }  // namespace tinygltf
 
 namespace snell::gltf {
@@ -50,6 +51,7 @@ class MaterialReader {
     struct TextureRef;  // a textureInfo of the file: index, texCoord, transform
     int addTexture(const TextureRef& ref, const std::string& origin, TextureColorspace colorspace,
                    int channel);
+    void readAlphaMode(const tinygltf::Material& g, const std::string& label, Material& m);
     void warn(const std::string& message) { warnings_.push_back(message); }
 
     const tinygltf::Model& model_;

@@ -85,10 +85,16 @@ std::vector<std::string> rendererLimitations(const Scene& scene, Renderer render
                             "Gouraud shading only at the vertices and flat shading only at the "
                             "face centroids, so relief finer than the mesh is lost there");
         if (renderer == Renderer::Raster && m.partlyTransparent())
-            notes.push_back(name +
-                            " is partly transparent (opacity): the rasterizer blends it over "
-                            "what lies behind, but its shadow maps let light through it "
-                            "entirely (the tracers pass 1 - opacity)");
+            notes.push_back(
+                name +
+                (m.opacityCutoff > 0.0
+                     ? " is a cut-out (opacity_cutoff): the rasterizer discards its fragments "
+                       "below the cutoff, but its shadow maps let light through it entirely "
+                       "(the tracers' shadows follow the cut-out)"
+                     : " is partly transparent (opacity): the rasterizer blends it over "
+                       "what lies behind (its fragments sorted by depth at each pixel), but "
+                       "its shadow maps let light through it entirely (the tracers pass 1 - "
+                       "opacity)"));
         switch (renderer) {
             case Renderer::Raster:
                 if (glass) {
@@ -323,6 +329,8 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
                << scene.textures[static_cast<std::size_t>(m.relief.texture)].origin << ")";
         if (m.opacity < 1.0) os << ", opacity " << m.opacity;
         if (m.opacityTexture >= 0) os << ", opacity x texture alpha";
+        if (m.opacityFromVertexAlpha) os << " x vertex alpha";
+        if (m.opacityCutoff > 0.0) os << ", opacity cutoff " << m.opacityCutoff;
         os << "\n";
     }
     printTextures(os, scene);

@@ -193,9 +193,14 @@ double readScalarParam(ObjectReader& r, const std::string& key, double fallback,
     return 1.0;
 }
 
-// "opacity": a number in [0, 1], or an image texture whose alpha channel multiplies 1
-// (docs/scene-format.md, "opacity").
+// "opacity": a number in [0, 1], or an image texture whose alpha channel multiplies 1, and
+// "opacity_cutoff", a threshold in [0, 1] that makes it all or nothing (docs/scene-format.md,
+// "opacity").
 void readOpacity(ObjectReader& r, Material& m, std::vector<TextureSpec>& textures) {
+    m.opacityCutoff = r.number("opacity_cutoff", m.opacityCutoff, 0.0, 1.0,
+                               "a cutoff in [0, 1] (0: none)");
+    if (m.opacityCutoff > 0.0 && !r.has("opacity"))
+        r.failAt("opacity_cutoff", "\"opacity_cutoff\" needs an \"opacity\" to threshold");
     if (!r.has("opacity")) return;
     if (!r.raw("opacity").is_object()) {
         m.opacity = r.number("opacity", m.opacity, 0.0, 1.0, "an opacity in [0, 1]");

@@ -114,12 +114,17 @@ double textureOpacity(const Material& material, const ShadingPoint& point,
                       const ShadingContext& context);
 
 // The material's coverage at the point, in [0, 1]: its constant opacity times the alpha of
-// its opacity texture, if any. Every renderer asks this one function (the tracer to weight
-// the surface against the rays that pass it, the rasterizer to blend the fragment).
+// its opacity texture, if any, times the vertex alpha when the material reads it, and then
+// thresholded by its cutoff, if any (0 or 1: glTF's MASK). Every renderer asks this one
+// function (the tracer to weight the surface against the rays that pass it, the rasterizer
+// to blend the fragment or discard it).
 inline double materialOpacity(const Material& material, const ShadingPoint& point,
                               const ShadingContext& context) {
-    if (material.opacityTexture < 0) return material.opacity;
-    return material.opacity * textureOpacity(material, point, context);
+    double alpha = material.opacity;
+    if (material.opacityTexture >= 0) alpha *= textureOpacity(material, point, context);
+    if (material.opacityFromVertexAlpha) alpha *= point.vertexAlpha;
+    if (material.opacityCutoff > 0.0) return alpha >= material.opacityCutoff ? 1.0 : 0.0;
+    return alpha;
 }
 
 // Radiance emitted by the surface toward the viewer, W/(sr m^2).

@@ -138,6 +138,12 @@ struct Material {
     // Scene::textures, or -1) multiplies it by an image's alpha channel.
     double opacity = 1.0;
     int opacityTexture = -1;
+    // Above 0, a threshold (glTF alphaMode MASK's alphaCutoff): the coverage computed above is
+    // 1 where it is >= opacityCutoff and 0 elsewhere, an all-or-nothing cut-out. 0: no threshold.
+    double opacityCutoff = 0.0;
+    // The coverage is also multiplied by the mesh's interpolated vertex alpha (Mesh::alphas,
+    // glTF's COLOR_0 alpha under alphaMode BLEND or MASK); 1 on shapes without them.
+    bool opacityFromVertexAlpha = false;
 
     static std::array<int, kColorSlots> noTextures() {
         std::array<int, kColorSlots> none;
@@ -151,7 +157,11 @@ struct Material {
         return opacityTexture >= 0;
     }
     // Some point of the surface lets what lies behind it show through.
-    bool partlyTransparent() const { return opacity < 1.0 || opacityTexture >= 0; }
+    // With a cutoff and nothing varying, the surface is either opaque or absent.
+    bool partlyTransparent() const {
+        if (opacityTexture >= 0 || opacityFromVertexAlpha) return true;
+        return opacityCutoff > 0.0 ? opacity < opacityCutoff : opacity < 1.0;
+    }
 
     MaterialType type() const { return static_cast<MaterialType>(kind.index()); }
     template <typename T>

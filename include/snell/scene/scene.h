@@ -57,6 +57,9 @@ struct Mesh {
     // per vertex, optional: linear RGB multiplying the material's base colour (kd and ka of
     // the local terms, baseColor of pbr), interpolated over each triangle like uvs
     std::vector<Color> colors;
+    // per vertex, optional: the alpha of glTF's COLOR_0 in [0, 1], read only by a material with
+    // opacityFromVertexAlpha (materials/material.h); empty when every vertex is opaque
+    std::vector<double> alphas;
     std::vector<glm::uvec3> triangles;
 };
 
@@ -182,6 +185,14 @@ inline Color meshVertexColor(const Mesh& mesh, int triangle, const Vec2& barycen
     const glm::uvec3 tri = mesh.triangles[static_cast<std::size_t>(triangle)];
     return (1.0 - barycentric.x - barycentric.y) * mesh.colors[tri.x] +
            barycentric.x * mesh.colors[tri.y] + barycentric.y * mesh.colors[tri.z];
+}
+
+// The vertex alpha of a mesh at barycentrics (b1, b2) of a triangle; 1 without alphas.
+inline double meshVertexAlpha(const Mesh& mesh, int triangle, const Vec2& barycentric) {
+    if (mesh.alphas.empty()) return 1.0;
+    const glm::uvec3 tri = mesh.triangles[static_cast<std::size_t>(triangle)];
+    return (1.0 - barycentric.x - barycentric.y) * mesh.alphas[tri.x] +
+           barycentric.x * mesh.alphas[tri.y] + barycentric.y * mesh.alphas[tri.z];
 }
 
 const char* toString(ShapeType);

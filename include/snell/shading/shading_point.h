@@ -30,6 +30,7 @@ struct ShadingPoint {
     bool smooth = false;
     bool front = true;       // wo on the side ng points to
     Color vertexColor{1.0};  // the mesh's interpolated vertex colour (Mesh::colors), else 1
+    double vertexAlpha = 1.0;  // the mesh's interpolated vertex alpha (Mesh::alphas), else 1
     // Set only when hasSurfaceFrame (left uninitialised otherwise: every hit makes one).
     Vec2 uv;
     Vec3 dpdu, dpdv;
@@ -75,8 +76,11 @@ inline ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, 
     s.primitive = hit.primitive;
     s.material = hit.material;
     const Object& object = scene.objects[static_cast<std::size_t>(hit.object)];
-    if (object.shape == ShapeType::Mesh)
+    if (object.shape == ShapeType::Mesh) {
         s.vertexColor = meshVertexColor(object.mesh, hit.primitive, hit.barycentric);
+        if (!object.mesh.alphas.empty())
+            s.vertexAlpha = meshVertexAlpha(object.mesh, hit.primitive, hit.barycentric);
+    }
     if (withSurfaceFrame) computeSurfaceFrame(object, hit, s);
     return s;
 }

@@ -258,14 +258,16 @@ TEST_F(GltfMaterials, VolumeGivesBeerLambertAbsorption) {
                 EXPECT_NEAR(glass->absorption()[c],
                             -std::log(v["attenuationColor"][c].get<double>()) / d, 1e-12)
                     << it->name;
+            EXPECT_FALSE(glass->thinWalled) << it->name;
         } else {
-            EXPECT_FALSE(glass->absorbs()) << it->name;  // thin-walled: no volume
+            // thicknessFactor 0 is thin-walled (KHR_materials_volume): a sheet, no volume.
+            EXPECT_TRUE(glass->thinWalled) << it->name;
+            EXPECT_FALSE(glass->absorbs()) << it->name;
         }
         ++checked;
     }
     EXPECT_GE(checked, 10);
     EXPECT_FALSE(anyWarningContains(imported, "extension KHR_materials_volume is used"));
-    EXPECT_TRUE(anyWarningContains(imported, "Thicknesszero", "thin-walled"));
 }
 
 // The attenuation rows (R5) of 16_volume on a slab of known thickness L in front of an
@@ -359,6 +361,135 @@ TEST_F(GltfMaterials, IorRowIsGlassAndVisible) {
         EXPECT_LT(maxComponent(image.at(x, y)), 0.5) << o.name;
     }
     EXPECT_GE(glassSeen, 1);
+}
+
+// 17_ior's three glass cubes (2 m side, centres (6, 0, 0), (9, 0, 0), (12, 0, 0), ior 2, 1.45
+// and 1.5, tint 0.8 x 0.5) have no KHR_materials_volume, so they are thin-walled: each face
+// a sheet of that index. The rows differ as the spec says, by their index:
+// - seen head-on against an emitter of radiance 1 behind, light crosses two parallel sheets,
+//   each reflecting R' = 2R/(1 + R) with R = ((n - 1)/(n + 1))^2 (Fresnel at normal
+//   incidence) and passing t = (1 - R') x 0.4; with the inter-reflections between the two
+//   the radiance is t^2 / (1 - R'^2): 0.1404, 0.1371 and 0.1067 for 1.45, 1.5 and 2;
+// - seen at 45 degrees nothing bends: the edge of an emitting strip behind a cube is where
+//   the straight line puts it;
+// - made solid (thinWalled off, as if the file had a volume), each cube refracts by Snell's
+//   law: a ray entering the front face z = 1 at x_e refracts to theta_t = asin(sin(45 deg) /
+//   n), leaves the back face z = -1 at x_e + 2 tan(theta_t), and meets the strip's plane
+//   z = -2 at x_e + 2 tan(theta_t) + 1; the strip's edge x0 = centre + 1.4 then appears at a
+//   column that follows from n alone (1.45 and 1.5 are 7 pixels apart, 2 further).
+TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
+    Scene scene = importGltfScene(kAssets + "17_ior/17_ior.gltf").scene;
+    scene.lights.clear();
+    scene.background = Color(0.0);
+    Material emitter = makeMaterial(OpaqueMaterial{});
+    emitter.name = "emitter";
+    emitter.local.ka = emitter.local.kd = Color(0.0);
+    emitter.emission = Color(1.0);
+    scene.materials.push_back(emitter);
+    struct Cube {
+        double centre, ior;
+    };
+    const Cube cubes[] = {{6.0, 2.0}, {9.0, 1.45}, {12.0, 1.5}};
+    auto glassOf = [&](const Cube& c) -> Material& {
+        for (const Object& o : scene.objects)
+            if (o.shape == ShapeType::Mesh && std::abs(objectBounds(o).lo.x - (c.centre - 1.0)) < 1e-6)
+                return scene.materials.at(static_cast<std::size_t>(o.material));
+        throw std::runtime_error("no cube at " + std::to_string(c.centre));
+    };
+    for (const Cube& c : cubes) {
+        const Material& glass = glassOf(c);
+        ASSERT_TRUE(glass.glass()) << c.centre;
+        ASSERT_DOUBLE_EQ(glass.glass()->ior, c.ior);
+        EXPECT_TRUE(glass.glass()->thinWalled) << c.ior;
+    }
+    auto addEmitter = [&](const Vec3& corner, const Vec3& u, const Vec3& v) {
+        Object o;
+        o.name = "emitter";
+        o.shape = ShapeType::Quad;
+        o.material = static_cast<int>(scene.materials.size()) - 1;
+        o.quad = {corner, u, v};
+        scene.objects.push_back(o);
+    };
+    // An orthographic camera looking along `view` at the cube's front face centre, 200 pixels
+    // a metre, 300 x 2 pixels.
+    auto look = [&](const Cube& c, const Vec3& view) {
+        const Vec3 faceCentre(c.centre, 0.0, 1.0);
+        scene.camera.projection = Projection::Orthographic;
+        scene.camera.position = faceCentre - 10.0 * view;
+        scene.camera.target = faceCentre;
+        scene.camera.up = Vec3(0.0, 1.0, 0.0);
+        scene.camera.width = 300;
+        scene.camera.height = 2;
+        scene.camera.orthoHeight = 2.0 / 200.0;
+    };
+
+    // Head-on, against an emitter filling the view at z = -2 behind the cube.
+    const std::size_t cubesOnly = scene.objects.size();
+    for (const Cube& c : cubes) {
+        scene.objects.resize(cubesOnly);
+        addEmitter(Vec3(c.centre - 2.0, -2.0, -2.0), Vec3(4.0, 0.0, 0.0), Vec3(0.0, 4.0, 0.0));
+        look(c, Vec3(0.0, 0.0, -1.0));
+        const Image image = test::renderWhittedScene(scene, 1);
+        const double R = std::pow((c.ior - 1.0) / (c.ior + 1.0), 2.0);
+        const double sheetR = 2.0 * R / (1.0 + R), t = (1.0 - sheetR) * 0.8 * 0.5;
+        const double expected = t * t / (1.0 - sheetR * sheetR);
+        // The middle of the face (columns 110 to 190 of 300 see x within 0.2 m of the centre).
+        for (int x = 110; x < 190; ++x)
+            EXPECT_NEAR(image.at(x, 1).r, expected, 2e-4) << "ior " << c.ior << " column " << x;
+    }
+
+    // At 45 degrees, an emitting strip x in [x0, x0 + 1] at z = -2, x0 = centre + 1.4.
+    const double theta = radians(45.0);
+    const Vec3 view(std::sin(theta), 0.0, -std::cos(theta));
+    for (const bool solid : {false, true}) {
+        for (const Cube& c : cubes) glassOf(c).as<GlassMaterial>()->thinWalled = !solid;
+        for (const Cube& c : cubes) {
+            scene.objects.resize(cubesOnly);
+            addEmitter(Vec3(c.centre + 1.4, -2.0, -2.0), Vec3(1.0, 0.0, 0.0), Vec3(0.0, 4.0, 0.0));
+            look(c, view);
+            const Image image = test::renderWhittedScene(scene, 1);
+            const ProjectiveCamera camera(scene.camera);
+            // Where the ray of film column `column` enters the front face; affine in it.
+            auto entry = [&](double column) {
+                const CameraRay r = camera.ray(column, 1.0);
+                return r.origin.x + (1.0 - r.origin.z) / r.direction.z * r.direction.x;
+            };
+            auto columnOf = [&](double xe) {
+                return (xe - entry(0.0)) / (entry(1.0) - entry(0.0));
+            };
+            auto thetaT = [&](double n) { return std::asin(std::sin(theta) / n); };
+            // The strip's near edge x0 seen through solid glass of index n, as an entry point;
+            // the straight line (thin sheets) reaches the plane at x_e + 3, so there the
+            // strip's far edge x0 + 1 is seen, at x_e = centre - 0.6.
+            auto solidEdge = [&](double n) {
+                return c.centre + 1.4 - 2.0 * std::tan(thetaT(n)) - 1.0;
+            };
+            // Rays that cross the front face and then the back face (solid) or the side face
+            // (thin) only, away from the cube's edges.
+            const double lo = c.centre - 0.95,
+                         hi = solid ? c.centre + 0.95 - 2.0 * std::tan(thetaT(c.ior))
+                                    : c.centre - 0.2;
+            int edge = -1;  // solid: the first lit column; thin: the first dark one after lit
+            bool lit = false;
+            for (int x = 0; x < image.width && edge < 0; ++x) {
+                const double xe = entry(x + 0.5);
+                if (xe < lo || xe > hi) continue;
+                const bool on = image.at(x, 1).r > 0.05;
+                if (solid ? on : (lit && !on)) edge = x;
+                lit = lit || on;
+            }
+            ASSERT_GE(edge, 0) << "ior " << c.ior << (solid ? " solid" : " thin");
+            // The first pixel centre past the predicted edge column.
+            const double predicted =
+                std::ceil(columnOf(solid ? solidEdge(c.ior) : c.centre - 0.6) - 0.5);
+            EXPECT_NEAR(edge, predicted, 1.0) << "ior " << c.ior << (solid ? " solid" : " thin");
+            if (solid)
+                for (const Cube& other : cubes)
+                    if (other.ior != c.ior)
+                        EXPECT_GT(std::abs(edge - (columnOf(solidEdge(other.ior)) - 0.5)), 4.0)
+                            << "ior " << c.ior << " looks like " << other.ior;
+        }
+    }
 }
 
 // --- Small files: embedded and external images, samplers, transforms, errors ---------------

@@ -24,8 +24,9 @@ constexpr int kMaxCoincidentFaces = 4;
 const Vec3 kMediaProbeDir =
     glm::normalize(Vec3(0.2672612, 0.5345225, 0.8017837) + Vec3(1e-3, -2e-3, 0.0));
 
+// Glass bounding a medium (a thin-walled sheet has none inside).
 bool isDielectric(const Material& m) {
-    return m.isDielectric();
+    return m.isDielectric() && !m.thinGlass();
 }
 
 // Beer-Lambert transmittance exp(-sigma_a t) of the innermost medium of `media` over a path
@@ -55,9 +56,9 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const Accel& accel, con
       layers_(scene, accel, shading_, plan.surfaceFrames || plan.footprints) {
     for (const Object& o : scene.objects) {
         const Material& m = scene.materials[static_cast<std::size_t>(o.material)];
-        if (!isDielectric(m)) continue;
-        ++dielectricObjects_;
-        anyShadowTransmission_ |= m.glass()->shadowTransmission;
+        if (const GlassMaterial* glass = m.glass())
+            anyShadowTransmission_ |= glass->shadowTransmission;
+        if (isDielectric(m)) ++dielectricObjects_;
     }
     // Coincident faces are within a few spawn offsets of each other; a margin of 1e-4 of
     // the pair's size plus its distance from the BVH frame is far more than that.
@@ -379,6 +380,29 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
     const Vec3 wo = -ray.dir;
     const Vec3 sideNormal = point.sideNormal();
+    if (const Material& sheet = scene_.materials[static_cast<std::size_t>(hit.material)];
+        sheet.thinGlass()) {
+        // A thin sheet (GlassMaterial::thinWalled): its two faces reflect thinSlabReflectance,
+        // the rest goes straight on, tinted, in the same medium.
+        const DielectricSplit split = splitDielectric(point, wo, sheet.glass()->ior / media.ior());
+        const double R = split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
+        const Color weight =
+            (1.0 - R) *
+            materialColor(sheet, ColorSlot::Transmittance, sheet.glass()->tint, point, shading_);
+        Color L(0.0);
+        if (maxComponent(throughput * R) > scene_.limits.minContribution) {
+            std::optional<PixelCorners> reflected;
+            if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
+            L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
+                                 reflected ? &*reflected : nullptr),
+                           RayKind::Reflection, depth + 1, throughput * R, media, context, probe);
+        }
+        if (maxComponent(throughput * weight) > scene_.limits.minContribution)
+            L += weight * trace(spawn(hit, hit.p, sideNormal, ray.dir, ray.corners),
+                                RayKind::Refraction, depth + 1, throughput * weight, media,
+                                context, probe);
+        return L;
+    }
     const Interface face = crossInterface(ray, hit, media, context);
     const double eta = face.etaT / face.etaI;
     Color L(0.0);

@@ -107,7 +107,8 @@ Bsdf evalMaterialAt(const Material& material, const ShadingPoint& point,
                           },
                           [&](const GlassMaterial& m) -> Bsdf {
                               return SmoothDielectricBsdf{m.ior, context.outsideIor,
-                                                          color(ColorSlot::Transmittance, m.tint)};
+                                                          color(ColorSlot::Transmittance, m.tint),
+                                                          m.thinWalled};
                           },
                           [&](const RoughGlassMaterial& m) -> Bsdf {
                               const double alpha = roughnessToAlpha(m.roughness);
@@ -241,6 +242,25 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
                 out.delta = true;
             },
             [&](const SmoothDielectricBsdf& b) {
+                if (b.thin) {
+                    // A thin sheet: the outside on both sides; reflected by both faces
+                    // together, or straight on (thinSlabReflectance).
+                    const DielectricSplit split = splitDielectric(point, wo, b.ior / b.outsideIor);
+                    out.status = ScatterStatus::Scattered;
+                    out.delta = true;
+                    const double R =
+                        split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
+                    if (stream.next() < R) {
+                        out.wi = split.reflected;
+                        out.weight = Color(1.0);
+                    } else {
+                        out.wi = -wo;
+                        out.weight = b.tint;
+                        out.transmission = true;
+                        out.etaRelative = 1.0;
+                    }
+                    return;
+                }
                 const double eta = point.front ? b.ior / b.outsideIor : b.outsideIor / b.ior;
                 const DielectricSplit split = splitDielectric(point, wo, eta);
                 out.status = ScatterStatus::Scattered;

@@ -382,17 +382,19 @@ Material MaterialReader::convert(int index) {
                 glass.attenuationDistance = distance;
             }
         } else {
-            warn("material \"" + label +
-                 "\": KHR_materials_volume with thicknessFactor 0 is thin-walled; snell renders "
-                 "it as solid refracting glass without absorption");
+            glass.thinWalled = true;  // thicknessFactor 0: thin-walled (the extension)
         }
     } else {
-        warn("material \"" + label +
-             "\": transmission without KHR_materials_volume is thin-walled in glTF; snell "
-             "renders it as solid refracting glass");
+        glass.thinWalled = true;  // no volume: thin-walled (KHR_materials_volume, "Overview")
     }
-    const MaterialKind kind =
-        roughness > 0.0 ? MaterialKind(RoughGlassMaterial{glass, roughness}) : MaterialKind(glass);
+    // snell's thin sheet is smooth (GlassMaterial::thinWalled).
+    if (glass.thinWalled && roughness > 0.0)
+        warn("material \"" + label + "\": thin-walled transmission (no KHR_materials_volume"
+             " or thicknessFactor 0) with roughnessFactor " + num(roughness) +
+             ": snell's thin sheet is smooth, its transmission is drawn unblurred");
+    const MaterialKind kind = roughness > 0.0 && !glass.thinWalled
+                                  ? MaterialKind(RoughGlassMaterial{glass, roughness})
+                                  : MaterialKind(glass);
     Material out = makeMaterial(kind);
     out.name = label;
     out.doubleSided = m.doubleSided;

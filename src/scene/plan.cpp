@@ -100,6 +100,7 @@ std::vector<std::string> rendererLimitations(const Scene& scene, Renderer render
                 if (glass) {
                     notes.push_back(name + " is " +
                                     (m.type() == MaterialType::RoughGlass ? "rough " : "") +
+                                    (glass->thinWalled ? "thin-walled " : "") +
                                     "glass: refraction and Fresnel reflection need rays, so the "
                                     "rasterizer draws it as an opaque surface with its own Ka, "
                                     "Kd, Ks" +
@@ -311,7 +312,9 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
     os << "materials: " << scene.materials.size() << "\n";
     for (const Material& m : scene.materials) {
         os << "  " << m.name << ": ";
-        if (const auto* g = m.as<GlassMaterial>()) os << "glass, ior " << std::to_string(g->ior);
+        if (const auto* g = m.as<GlassMaterial>())
+            os << (g->thinWalled ? "thin-walled glass" : "glass") << ", ior "
+               << std::to_string(g->ior);
         if (const auto* r = m.as<RoughGlassMaterial>())
             os << "rough glass, ior " << std::to_string(r->ior) << ", roughness "
                << std::to_string(r->roughness);

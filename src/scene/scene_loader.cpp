@@ -284,6 +284,7 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     }
     only("reflectance", type == MaterialType::DiffuseTransmission, "\"diffuse_transmission\"");
     only("shadow_transmission", m.isDielectric(), "\"glass\" or \"rough_glass\"");
+    only("thin_walled", type == MaterialType::Glass, "\"glass\" (a thin sheet is smooth)");
     for (const char* key : {"attenuation_color", "attenuation_distance"})
         only(key, m.isDielectric(), "\"glass\" or \"rough_glass\"");
     only("transmittance", type != MaterialType::Opaque,
@@ -300,6 +301,10 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
         glass->ior = r.number("ior", glass->ior, 1.0, 100.0, "an index of refraction");
         glass->tint = color("transmittance", glass->tint, 1.0, ColorSlot::Transmittance);
         glass->shadowTransmission = r.boolean("shadow_transmission", shadowTransmissionDefault);
+        glass->thinWalled = r.boolean("thin_walled", glass->thinWalled);
+        if (glass->thinWalled && (r.has("attenuation_color") || r.has("attenuation_distance")))
+            r.failAt("thin_walled", "a thin-walled glass has no inside to absorb light in "
+                                    "(attenuation_color, attenuation_distance)");
         // Beer-Lambert absorption inside (KHR_materials_volume's parameters).
         glass->attenuationColor = r.color("attenuation_color", glass->attenuationColor, 1.0);
         if (glm::any(glm::lessThanEqual(glass->attenuationColor, Color(0.0))))

@@ -40,7 +40,14 @@ struct SmoothDielectricBsdf {
     double ior = 1.5;
     double outsideIor = 1.0;
     Color tint{1.0};
+    bool thin = false;  // GlassMaterial::thinWalled: transmitted light goes straight on
 };
+
+// The reflectance of a thin slab whose faces each reflect R, its inter-reflections summed
+// incoherently: R + (1 - R)^2 R / (1 - R^2) = 2R / (1 + R) (Pharr, Jakob and Humphreys,
+// "Physically Based Rendering", 4th ed., section 9.5.3, the thin dielectric); the rest, less
+// the tint, passes straight through.
+inline double thinSlabReflectance(double R) { return R < 1.0 ? 2.0 * R / (1.0 + R) : 1.0; }
 
 // A GGX microfacet interface (materials/rough_dielectric.h); refracted light is tinted.
 struct RoughDielectricBsdf {

@@ -40,6 +40,10 @@ struct GlassMaterial {
     double ior = 1.5;                 // index of refraction inside the object, [1, 100]
     Color tint{1.0};                  // colour multiplying refracted light, RGB in [0, 1]
     bool shadowTransmission = false;  // shadow rays pass, tinted and unrefracted (Whitted)
+    // A thin sheet, not a solid (glTF transmission without KHR_materials_volume): light is
+    // reflected by the sheet's two faces (Fresnel, inter-reflections summed) or passes straight
+    // through, unbent and tinted; there is no medium inside, so no absorption and no index.
+    bool thinWalled = false;
     // Beer-Lambert absorption inside (KHR_materials_volume): light that travels a distance d
     // through the glass keeps attenuationColor^(d / attenuationDistance) of itself.
     Color attenuationColor{1.0};  // RGB in (0, 1]: what is left after attenuationDistance
@@ -177,8 +181,10 @@ struct Material {
         if (const auto* g = as<GlassMaterial>()) return g;
         return as<RoughGlassMaterial>();
     }
-    // Smooth or rough glass: a medium with an index inside, bounded by this surface.
+    // Smooth or rough glass: a medium with an index inside, bounded by this surface (thin-walled
+    // glass included; thinGlass() tells it apart).
     bool isDielectric() const { return glass() != nullptr; }
+    bool thinGlass() const { return glass() && glass()->thinWalled; }
     Color mirror() const {
         const auto* o = as<OpaqueMaterial>();
         return o ? o->kr : Color(0.0);

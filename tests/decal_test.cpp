@@ -391,8 +391,9 @@ TEST(Decal, OpacityTextureAlphaCutsTheDecalOut) {
 // A 4 x 1 PNG, white, of alphas 0.2, 0.4, 0.6, 0.8 left to right.
 std::string writeAlphaRamp(const std::string& folder) {
     const std::string path = folder + "/ramp.png";
-    std::vector<unsigned char> texels;
-    for (unsigned char a : {51, 102, 153, 204}) texels.insert(texels.end(), {255, 255, 255, a});
+    std::vector<unsigned char> texels(16, 255);
+    const unsigned char alphas[4] = {51, 102, 153, 204};
+    for (int i = 0; i < 4; ++i) texels[4 * i + 3] = alphas[i];
     auto out = OIIO::ImageOutput::create(path);
     OIIO::ImageSpec spec(4, 1, 4, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:UnassociatedAlpha", 1);

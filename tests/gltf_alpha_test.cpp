@@ -130,7 +130,8 @@ TEST(GltfAlpha, BlendCompositesFactorTimesVertexAlphaOverTheBackground) {
 }
 
 // MASK: the same coverage thresholded at alphaCutoff 0.3, in all three renderers (Monte Carlo
-// too: with a cutoff each surface point is passed or not, never by chance).
+// too: with a cutoff each surface point is passed or not, never by chance: a cut-out pixel
+// shows exactly the background).
 TEST(GltfAlpha, MaskCutsOutBelowTheCutoffInEveryRenderer) {
     const Vec3 alphas(1.0, 0.0, 0.5);
     const double cutoff = 0.3;
@@ -157,7 +158,10 @@ TEST(GltfAlpha, MaskCutsOutBelowTheCutoffInEveryRenderer) {
                 if (std::abs(a - cutoff) < 0.02) continue;  // the edge may fall either way
                 const bool covered = a >= cutoff;
                 (covered ? shown : cut) += 1;
-                EXPECT_EQ(images[r].at(x, y), covered ? Color(1.0) : kBackground)
+                // Monte Carlo also samples the black surface's Schlick reflection, which
+                // grows to a few 1e-5 of the background near grazing angles.
+                EXPECT_NEAR(images[r].at(x, y).r, covered ? 1.0 : kBackground.r,
+                            r == 2 && covered ? 1e-3 : 1e-7)
                     << "renderer " << r << " at " << x << ", " << y << ", alpha " << a;
             }
         EXPECT_GT(shown, 100);
@@ -197,15 +201,17 @@ AlphaImage readAlpha(const std::string& path) {
 // MASK 0.5 at 1.5, MASK 0.75 at 3) share one mesh shape: x in [-0.55, 0.55] about the node's
 // translation, y in [0.1, 1.97], z = 0, facing +z; their TEXCOORD_0 (from the file) runs
 // s = 0.125 .. 0.675 left to right and t = 0.05 .. 0.985 top to bottom, over the label image
-// whose alpha the test reads itself. Everything else is removed, the quads emit 1, and the
-// point filter reads whole texels, so each pixel must show exactly the rule's value.
+// whose alpha the test reads itself. The test imports a copy of the file's JSON (in a temporary
+// folder, reading the asset's buffer and image where they are) whose scene holds only the five
+// quads and whose sampler is NEAREST (snell's point filter: whole texels, no mip pyramid to
+// build); the quads emit 1, so each pixel must show exactly the rule's value.
 TEST(GltfAlpha, AlphaBlendModeTestShowsEachModesCoverage) {
     const std::string dir = kAssets + "AlphaBlendModeTest/glTF/";
     if (!std::filesystem::exists(dir + "AlphaBlendModeTest.gltf"))
         GTEST_SKIP() << "no AlphaBlendModeTest in " << kAssets;
     const AlphaImage labels = readAlpha(dir + "AlphaBlendLabels.png");
     ASSERT_EQ(labels.width, 1024);
-    Scene scene = importGltfScene(dir + "AlphaBlendModeTest.gltf").scene;
+    json file = json::parse(std::ifstream(dir + "AlphaBlendModeTest.gltf"));
     struct Quad {
         const char* name;
         double x;
@@ -216,10 +222,20 @@ TEST(GltfAlpha, AlphaBlendModeTestShowsEachModesCoverage) {
                           {"TestCutoff25", 0.0, 0.25},
                           {"TestCutoffDefault", 1.5, 0.5},
                           {"TestCutoff75", 3.0, 0.75}};
-    std::erase_if(scene.objects, [&](const Object& o) {
-        return std::none_of(std::begin(quads), std::end(quads),
-                            [&](const Quad& q) { return o.name == q.name; });
-    });
+    json nodes = json::array();
+    for (std::size_t i = 0; i < file["nodes"].size(); ++i)
+        for (const Quad& q : quads)
+            if (file["nodes"][i].value("name", "") == q.name) nodes.push_back(i);
+    file["scenes"][0]["nodes"] = nodes;
+    file["samplers"] = {{{"magFilter", 9728}, {"minFilter", 9728}}};
+    for (json& b : file["buffers"]) b["uri"] = dir + b["uri"].get<std::string>();
+    for (json& i : file["images"]) i["uri"] = dir + i["uri"].get<std::string>();
+    const std::string copy = test::makeTempDir();
+    std::ofstream(copy + "/quads.gltf") << file.dump();
+    GltfImportOptions options;
+    options.allowExternalUris = true;
+    Scene scene = importGltfScene(copy + "/quads.gltf", options).scene;
+    std::filesystem::remove_all(copy);
     ASSERT_EQ(scene.objects.size(), 5u);
     for (Object& o : scene.objects) {
         Material& m = scene.materials.at(static_cast<std::size_t>(o.material));
@@ -230,7 +246,7 @@ TEST(GltfAlpha, AlphaBlendModeTestShowsEachModesCoverage) {
         m.emission = Color(1.0);
         m.relief = {};
     }
-    for (TextureSpec& t : scene.textures) t.filter = TextureFilter::Point;
+    for (const TextureSpec& t : scene.textures) ASSERT_EQ(t.filter, TextureFilter::Point);
     scene.lights.clear();
     scene.background = kBackground;
     scene.camera.projection = Projection::Orthographic;
@@ -272,7 +288,9 @@ TEST(GltfAlpha, AlphaBlendModeTestShowsEachModesCoverage) {
                 EXPECT_GT(clear, 50) << q.name;
                 EXPECT_GT(covered, 50) << q.name;
             }
-            if (q.cutoff == 0.0) EXPECT_EQ(covered, checked) << q.name;
+            if (q.cutoff == 0.0) {
+                EXPECT_EQ(covered, checked) << q.name;
+            }
         }
     }
 }

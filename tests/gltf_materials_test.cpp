@@ -483,11 +483,12 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
             const double predicted =
                 std::ceil(columnOf(solid ? solidEdge(c.ior) : c.centre - 0.6) - 0.5);
             EXPECT_NEAR(edge, predicted, 1.0) << "ior " << c.ior << (solid ? " solid" : " thin");
-            if (solid)
-                for (const Cube& other : cubes)
-                    if (other.ior != c.ior)
-                        EXPECT_GT(std::abs(edge - (columnOf(solidEdge(other.ior)) - 0.5)), 4.0)
-                            << "ior " << c.ior << " looks like " << other.ior;
+            if (!solid) continue;
+            for (const Cube& other : cubes) {
+                if (other.ior == c.ior) continue;
+                EXPECT_GT(std::abs(edge - (columnOf(solidEdge(other.ior)) - 0.5)), 4.0)
+                    << "ior " << c.ior << " looks like " << other.ior;
+            }
         }
     }
 }

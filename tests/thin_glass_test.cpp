@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "snell/camera/camera.h"
 #include "snell/core/error.h"
@@ -32,11 +33,17 @@ std::string sheetScene(const std::string& sheetExtra) {
          "transform": {"rotate": [90, 0, 0]}}]})";
 }
 
+const Material& sheetOf(const Scene& scene) {
+    for (const Material& m : scene.materials)
+        if (m.name == "sheet") return m;
+    throw std::runtime_error("no sheet material");
+}
+
 const double kR = 0.04, kSheetR = 2.0 * kR / (1.0 + kR), kThrough = (1.0 - kSheetR) * 0.6;
 
 TEST(ThinGlass, WhittedPassesTheSheetsTransmittanceExactly) {
     const Scene scene = parseScene(sheetScene(R"(, "thin_walled": true)"), "sheet.json");
-    ASSERT_TRUE(scene.materials.at(1).thinGlass());
+    ASSERT_TRUE(sheetOf(scene).thinGlass());
     const Image image = test::renderWhittedScene(scene, 1);
     // The centre pixels see the sheet within 1 degree of its normal: R changes by < 1e-6.
     for (int y = 22; y < 26; ++y)
@@ -68,7 +75,7 @@ TEST(ThinGlass, MonteCarloReflectsOrPassesWithTheSheetsProbabilities) {
 }
 
 TEST(ThinGlass, KeysAreChecked) {
-    EXPECT_FALSE(parseScene(sheetScene(""), "s.json").materials.at(1).thinGlass());
+    EXPECT_FALSE(sheetOf(parseScene(sheetScene(""), "s.json")).thinGlass());
     // Rough glass cannot be thin (snell's sheet is smooth), and a sheet has no inside to absorb.
     EXPECT_THROW(parseScene(R"({"materials": {"m": {"type": "rough_glass", "thin_walled": true}},
                                 "objects": [{"type": "sphere", "material": "m"}]})",

@@ -98,8 +98,8 @@ TEST(GltfAlpha, ModesBecomeOpacityCutoffAndVertexAlpha) {
         EXPECT_EQ(s.materials.at(0).opacityCutoff, 0.5);
         EXPECT_TRUE(s.materials.at(0).partlyTransparent());
     }
-    for (const json& file : {alphaTriangle("OPAQUE", 0.5, alphas),
-                             alphaTriangle("MASK", 0.5, alphas, 0.0)}) {
+    for (const json& file :
+         {alphaTriangle("OPAQUE", 0.5, alphas), alphaTriangle("MASK", 0.5, alphas, 0.0)}) {
         // OPAQUE ignores alpha; a cutoff of 0 keeps every point (alpha >= 0 always).
         const Scene s = importAndFrame(file, "opaque.gltf");
         EXPECT_FALSE(s.materials.at(0).partlyTransparent());

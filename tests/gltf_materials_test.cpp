@@ -392,7 +392,8 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
     const Cube cubes[] = {{6.0, 2.0}, {9.0, 1.45}, {12.0, 1.5}};
     auto glassOf = [&](const Cube& c) -> Material& {
         for (const Object& o : scene.objects)
-            if (o.shape == ShapeType::Mesh && std::abs(objectBounds(o).lo.x - (c.centre - 1.0)) < 1e-6)
+            if (o.shape == ShapeType::Mesh &&
+                std::abs(objectBounds(o).lo.x - (c.centre - 1.0)) < 1e-6)
                 return scene.materials.at(static_cast<std::size_t>(o.material));
         throw std::runtime_error("no cube at " + std::to_string(c.centre));
     };

@@ -50,8 +50,7 @@ TEST(ThinGlass, WhittedPassesTheSheetsTransmittanceExactly) {
         for (int x = 30; x < 34; ++x) EXPECT_NEAR(image.at(x, y).r, kThrough, 2e-6);
     // Solid glass in the same place keeps the ray inside (it never finds a far face), so the
     // test can fail: the emitter is not seen through it as through the sheet.
-    const Image solid =
-        test::renderWhittedScene(parseScene(sheetScene(""), "solid.json"), 1);
+    const Image solid = test::renderWhittedScene(parseScene(sheetScene(""), "solid.json"), 1);
     EXPECT_GT(std::abs(solid.at(32, 24).r - kThrough), 0.05);
 }
 
@@ -65,8 +64,8 @@ TEST(ThinGlass, MonteCarloReflectsOrPassesWithTheSheetsProbabilities) {
     for (int i = 0; i < n; ++i) {
         SampleStream stream(11, 0, static_cast<std::uint64_t>(i));
         PathContext context;
-        sum += tracer.radiance(camera.position, camera.ray(32.0, 24.0).direction, stream, context)
-                   .r;
+        sum +=
+            tracer.radiance(camera.position, camera.ray(32.0, 24.0).direction, stream, context).r;
     }
     // Each path passes with probability 1 - R' (weight 0.6) or is reflected to the black
     // surroundings: the mean is (1 - R') 0.6, its standard error 0.6 sqrt(R'(1 - R') / n).

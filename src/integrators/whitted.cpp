@@ -386,9 +386,8 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
         // the rest goes straight on, tinted, in the same medium.
         const DielectricSplit split = splitDielectric(point, wo, sheet.glass()->ior / media.ior());
         const double R = split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
-        const Color weight =
-            (1.0 - R) *
-            materialColor(sheet, ColorSlot::Transmittance, sheet.glass()->tint, point, shading_);
+        const Color weight = (1.0 - R) * materialColor(sheet, ColorSlot::Transmittance,
+                                                       sheet.glass()->tint, point, shading_);
         Color L(0.0);
         if (maxComponent(throughput * R) > scene_.limits.minContribution) {
             std::optional<PixelCorners> reflected;
@@ -399,8 +398,8 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
         }
         if (maxComponent(throughput * weight) > scene_.limits.minContribution)
             L += weight * trace(spawn(hit, hit.p, sideNormal, ray.dir, ray.corners),
-                                RayKind::Refraction, depth + 1, throughput * weight, media,
-                                context, probe);
+                                RayKind::Refraction, depth + 1, throughput * weight, media, context,
+                                probe);
         return L;
     }
     const Interface face = crossInterface(ray, hit, media, context);

@@ -480,10 +480,10 @@ double fragmentOpacity(const FrameSetup& frame, const RasterMesh& mesh, const Ma
     if (material.opacityFromVertexAlpha && object.shape == ShapeType::Mesh &&
         !object.mesh.alphas.empty()) {
         const glm::uvec3 tri = object.mesh.triangles[static_cast<std::size_t>(triangle)];
-        const Vec2 b = triangleBarycentric({object.mesh.positions[tri.x],
-                                            object.mesh.positions[tri.y],
-                                            object.mesh.positions[tri.z]},
-                                           p);
+        const Vec2 b =
+            triangleBarycentric({object.mesh.positions[tri.x], object.mesh.positions[tri.y],
+                                 object.mesh.positions[tri.z]},
+                                p);
         point.vertexAlpha = meshVertexAlpha(object.mesh, triangle, b);
     }
     return materialOpacity(material, point, frame.shading);

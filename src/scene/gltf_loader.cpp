@@ -230,8 +230,8 @@ struct Importer {
         }
         object.material = sceneMaterial(p.material);
         if (!m.alphas.empty())
-            out.scene.materials[static_cast<std::size_t>(object.material)]
-                .opacityFromVertexAlpha = true;
+            out.scene.materials[static_cast<std::size_t>(object.material)].opacityFromVertexAlpha =
+                true;
         out.scene.objects.push_back(std::move(object));
     }
 
@@ -262,10 +262,10 @@ struct Importer {
         const std::size_t components = values.size() / vertexCount;
         mesh.colors.reserve(vertexCount);
         for (std::size_t i = 0; i < vertexCount; ++i)
-            mesh.colors.push_back(glm::clamp(Color(values[components * i],
-                                                   values[components * i + 1],
-                                                   values[components * i + 2]),
-                                             0.0, 1.0));
+            mesh.colors.push_back(
+                glm::clamp(Color(values[components * i], values[components * i + 1],
+                                 values[components * i + 2]),
+                           0.0, 1.0));
         if (components != 4 || !alphaCoverage) return;
         std::vector<double> alphas(vertexCount);
         bool translucent = false;

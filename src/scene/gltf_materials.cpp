@@ -389,8 +389,10 @@ Material MaterialReader::convert(int index) {
     }
     // snell's thin sheet is smooth (GlassMaterial::thinWalled).
     if (glass.thinWalled && roughness > 0.0)
-        warn("material \"" + label + "\": thin-walled transmission (no KHR_materials_volume"
-             " or thicknessFactor 0) with roughnessFactor " + num(roughness) +
+        warn("material \"" + label +
+             "\": thin-walled transmission (no KHR_materials_volume"
+             " or thicknessFactor 0) with roughnessFactor " +
+             num(roughness) +
              ": snell's thin sheet is smooth, its transmission is drawn unblurred");
     const MaterialKind kind = roughness > 0.0 && !glass.thinWalled
                                   ? MaterialKind(RoughGlassMaterial{glass, roughness})

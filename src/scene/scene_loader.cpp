@@ -197,8 +197,8 @@ double readScalarParam(ObjectReader& r, const std::string& key, double fallback,
 // "opacity_cutoff", a threshold in [0, 1] that makes it all or nothing (docs/scene-format.md,
 // "opacity").
 void readOpacity(ObjectReader& r, Material& m, std::vector<TextureSpec>& textures) {
-    m.opacityCutoff = r.number("opacity_cutoff", m.opacityCutoff, 0.0, 1.0,
-                               "a cutoff in [0, 1] (0: none)");
+    m.opacityCutoff =
+        r.number("opacity_cutoff", m.opacityCutoff, 0.0, 1.0, "a cutoff in [0, 1] (0: none)");
     if (m.opacityCutoff > 0.0 && !r.has("opacity"))
         r.failAt("opacity_cutoff", "\"opacity_cutoff\" needs an \"opacity\" to threshold");
     if (!r.has("opacity")) return;
@@ -303,8 +303,9 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
         glass->shadowTransmission = r.boolean("shadow_transmission", shadowTransmissionDefault);
         glass->thinWalled = r.boolean("thin_walled", glass->thinWalled);
         if (glass->thinWalled && (r.has("attenuation_color") || r.has("attenuation_distance")))
-            r.failAt("thin_walled", "a thin-walled glass has no inside to absorb light in "
-                                    "(attenuation_color, attenuation_distance)");
+            r.failAt("thin_walled",
+                     "a thin-walled glass has no inside to absorb light in "
+                     "(attenuation_color, attenuation_distance)");
         // Beer-Lambert absorption inside (KHR_materials_volume's parameters).
         glass->attenuationColor = r.color("attenuation_color", glass->attenuationColor, 1.0);
         if (glm::any(glm::lessThanEqual(glass->attenuationColor, Color(0.0))))

@@ -47,7 +47,9 @@ struct SmoothDielectricBsdf {
 // incoherently: R + (1 - R)^2 R / (1 - R^2) = 2R / (1 + R) (Pharr, Jakob and Humphreys,
 // "Physically Based Rendering", 4th ed., section 9.5.3, the thin dielectric); the rest, less
 // the tint, passes straight through.
-inline double thinSlabReflectance(double R) { return R < 1.0 ? 2.0 * R / (1.0 + R) : 1.0; }
+inline double thinSlabReflectance(double R) {
+    return R < 1.0 ? 2.0 * R / (1.0 + R) : 1.0;
+}
 
 // A GGX microfacet interface (materials/rough_dielectric.h); refracted light is tinted.
 struct RoughDielectricBsdf {

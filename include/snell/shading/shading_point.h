@@ -28,8 +28,8 @@ struct ShadingPoint {
     // ns varies over the face (vertex normals): the shading normal alone says whether a
     // light is above the surface (the terminator rule, shading/direct_light.h).
     bool smooth = false;
-    bool front = true;       // wo on the side ng points to
-    Color vertexColor{1.0};  // the mesh's interpolated vertex colour (Mesh::colors), else 1
+    bool front = true;         // wo on the side ng points to
+    Color vertexColor{1.0};    // the mesh's interpolated vertex colour (Mesh::colors), else 1
     double vertexAlpha = 1.0;  // the mesh's interpolated vertex alpha (Mesh::alphas), else 1
     // Set only when hasSurfaceFrame (left uninitialised otherwise: every hit makes one).
     Vec2 uv;

@@ -265,8 +265,10 @@ TEST_F(GltfLoader, IorGivesDielectricMaterials) {
     for (const Object& o : imported.scene.objects) {
         const Material& m = imported.scene.materials[static_cast<std::size_t>(o.material)];
         if (const GlassMaterial* glass = m.glass()) {
-            // roughness 0.4: rough glass; baseColorFactor 0.8 x transmissionFactor 0.5.
-            EXPECT_EQ(m.type(), MaterialType::RoughGlass) << m.name;
+            // No KHR_materials_volume: thin-walled, which snell draws smooth (warned);
+            // baseColorFactor 0.8 x transmissionFactor 0.5.
+            EXPECT_EQ(m.type(), MaterialType::Glass) << m.name;
+            EXPECT_TRUE(glass->thinWalled) << m.name;
             iors.insert(glass->ior);
             EXPECT_NEAR(glass->tint.r, 0.4, 1e-6);
             EXPECT_EQ(m.local.kd, Color(0.0));
@@ -285,6 +287,7 @@ TEST_F(GltfLoader, IorGivesDielectricMaterials) {
     EXPECT_NEAR(*it++, 2.0, 1e-6);
     // transmission 0.5 scales the transmitted light; the missing diffuse part is said.
     EXPECT_TRUE(anyWarningContains(imported, "ior_1.45", "transmission 0.5"));
+    EXPECT_TRUE(anyWarningContains(imported, "ior_1.45", "thin sheet is smooth"));
 }
 
 TEST_F(GltfLoader, TexturesAreImported) {

@@ -609,6 +609,35 @@ TEST(GltfTextures, TextureTransformFollowsTheSpecification) {
     }
 }
 
+// TEXCOORD_n for any n: a texture with texCoord 2 places itself by TEXCOORD_2 (the mesh's one
+// uv set is read from it, flipped to snell's v = 1 - t); a primitive without that set warns.
+TEST(GltfTextures, AnyTexcoordSetIsRead) {
+    const std::string dir = test::makeTempDir();
+    const std::string png = pngBytes(dir, 2, 1, {255, 0, 0, 0, 0, 255});
+    std::string bytes;
+    json file = texturedTriangle({{"uri", "data:image/png;base64," + test::base64(png)}}, bytes);
+    file["buffers"][0] = test::dataBuffer(bytes);
+    json& attributes = file["meshes"][0]["primitives"][0]["attributes"];
+    attributes["TEXCOORD_2"] = attributes["TEXCOORD_0"];
+    attributes.erase("TEXCOORD_0");
+    file["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["texCoord"] = 2;
+    std::ofstream(dir + "/set2.gltf") << file.dump();
+    const GltfImport imported = importGltfScene(dir + "/set2.gltf");
+    EXPECT_FALSE(anyWarningContains(imported, "TEXCOORD"));
+    // The file's TEXCOORD_2 is (0, 1), (1, 1), (0, 0): v = 1 - t.
+    const Mesh& mesh = imported.scene.objects.at(0).mesh;
+    ASSERT_EQ(mesh.uvs.size(), 3u);
+    EXPECT_EQ(mesh.uvs[0], Vec2(0.0, 0.0));
+    EXPECT_EQ(mesh.uvs[1], Vec2(1.0, 0.0));
+    EXPECT_EQ(mesh.uvs[2], Vec2(0.0, 1.0));
+    file["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["texCoord"] = 3;
+    std::ofstream(dir + "/set3.gltf") << file.dump();
+    const GltfImport missing = importGltfScene(dir + "/set3.gltf");
+    EXPECT_TRUE(anyWarningContains(missing, "TEXCOORD_3", "does not have"));
+    EXPECT_TRUE(missing.scene.objects.at(0).mesh.uvs.empty());
+    std::filesystem::remove_all(dir);
+}
+
 // A corrupt embedded image is an error naming the file and the texture slot.
 TEST(GltfTextures, CorruptImageIsAnError) {
     const std::string dir = test::makeTempDir();

@@ -193,9 +193,14 @@ double readScalarParam(ObjectReader& r, const std::string& key, double fallback,
     return 1.0;
 }
 
-// "opacity": a number in [0, 1], or an image texture whose alpha channel multiplies 1
-// (docs/scene-format.md, "opacity").
+// "opacity": a number in [0, 1], or an image texture whose alpha channel multiplies 1, and
+// "opacity_cutoff", a threshold in [0, 1] that makes it all or nothing (docs/scene-format.md,
+// "opacity").
 void readOpacity(ObjectReader& r, Material& m, std::vector<TextureSpec>& textures) {
+    m.opacityCutoff =
+        r.number("opacity_cutoff", m.opacityCutoff, 0.0, 1.0, "a cutoff in [0, 1] (0: none)");
+    if (m.opacityCutoff > 0.0 && !r.has("opacity"))
+        r.failAt("opacity_cutoff", "\"opacity_cutoff\" needs an \"opacity\" to threshold");
     if (!r.has("opacity")) return;
     if (!r.raw("opacity").is_object()) {
         m.opacity = r.number("opacity", m.opacity, 0.0, 1.0, "an opacity in [0, 1]");
@@ -279,6 +284,7 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     }
     only("reflectance", type == MaterialType::DiffuseTransmission, "\"diffuse_transmission\"");
     only("shadow_transmission", m.isDielectric(), "\"glass\" or \"rough_glass\"");
+    only("thin_walled", type == MaterialType::Glass, "\"glass\" (a thin sheet is smooth)");
     for (const char* key : {"attenuation_color", "attenuation_distance"})
         only(key, m.isDielectric(), "\"glass\" or \"rough_glass\"");
     only("transmittance", type != MaterialType::Opaque,
@@ -295,6 +301,11 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
         glass->ior = r.number("ior", glass->ior, 1.0, 100.0, "an index of refraction");
         glass->tint = color("transmittance", glass->tint, 1.0, ColorSlot::Transmittance);
         glass->shadowTransmission = r.boolean("shadow_transmission", shadowTransmissionDefault);
+        glass->thinWalled = r.boolean("thin_walled", glass->thinWalled);
+        if (glass->thinWalled && (r.has("attenuation_color") || r.has("attenuation_distance")))
+            r.failAt("thin_walled",
+                     "a thin-walled glass has no inside to absorb light in "
+                     "(attenuation_color, attenuation_distance)");
         // Beer-Lambert absorption inside (KHR_materials_volume's parameters).
         glass->attenuationColor = r.color("attenuation_color", glass->attenuationColor, 1.0);
         if (glm::any(glm::lessThanEqual(glass->attenuationColor, Color(0.0))))

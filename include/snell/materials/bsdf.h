@@ -40,7 +40,16 @@ struct SmoothDielectricBsdf {
     double ior = 1.5;
     double outsideIor = 1.0;
     Color tint{1.0};
+    bool thin = false;  // GlassMaterial::thinWalled: transmitted light goes straight on
 };
+
+// The reflectance of a thin slab whose faces each reflect R, its inter-reflections summed
+// incoherently: R + (1 - R)^2 R / (1 - R^2) = 2R / (1 + R) (Pharr, Jakob and Humphreys,
+// "Physically Based Rendering", 4th ed., section 9.5.3, the thin dielectric); the rest, less
+// the tint, passes straight through.
+inline double thinSlabReflectance(double R) {
+    return R < 1.0 ? 2.0 * R / (1.0 + R) : 1.0;
+}
 
 // A GGX microfacet interface (materials/rough_dielectric.h); refracted light is tinted.
 struct RoughDielectricBsdf {
@@ -114,12 +123,17 @@ double textureOpacity(const Material& material, const ShadingPoint& point,
                       const ShadingContext& context);
 
 // The material's coverage at the point, in [0, 1]: its constant opacity times the alpha of
-// its opacity texture, if any. Every renderer asks this one function (the tracer to weight
-// the surface against the rays that pass it, the rasterizer to blend the fragment).
+// its opacity texture, if any, times the vertex alpha when the material reads it, and then
+// thresholded by its cutoff, if any (0 or 1: glTF's MASK). Every renderer asks this one
+// function (the tracer to weight the surface against the rays that pass it, the rasterizer
+// to blend the fragment or discard it).
 inline double materialOpacity(const Material& material, const ShadingPoint& point,
                               const ShadingContext& context) {
-    if (material.opacityTexture < 0) return material.opacity;
-    return material.opacity * textureOpacity(material, point, context);
+    double alpha = material.opacity;
+    if (material.opacityTexture >= 0) alpha *= textureOpacity(material, point, context);
+    if (material.opacityFromVertexAlpha) alpha *= point.vertexAlpha;
+    if (material.opacityCutoff > 0.0) return alpha >= material.opacityCutoff ? 1.0 : 0.0;
+    return alpha;
 }
 
 // Radiance emitted by the surface toward the viewer, W/(sr m^2).

@@ -40,6 +40,10 @@ struct GlassMaterial {
     double ior = 1.5;                 // index of refraction inside the object, [1, 100]
     Color tint{1.0};                  // colour multiplying refracted light, RGB in [0, 1]
     bool shadowTransmission = false;  // shadow rays pass, tinted and unrefracted (Whitted)
+    // A thin sheet, not a solid (glTF transmission without KHR_materials_volume): light is
+    // reflected by the sheet's two faces (Fresnel, inter-reflections summed) or passes straight
+    // through, unbent and tinted; there is no medium inside, so no absorption and no index.
+    bool thinWalled = false;
     // Beer-Lambert absorption inside (KHR_materials_volume): light that travels a distance d
     // through the glass keeps attenuationColor^(d / attenuationDistance) of itself.
     Color attenuationColor{1.0};  // RGB in (0, 1]: what is left after attenuationDistance
@@ -138,6 +142,12 @@ struct Material {
     // Scene::textures, or -1) multiplies it by an image's alpha channel.
     double opacity = 1.0;
     int opacityTexture = -1;
+    // Above 0, a threshold (glTF alphaMode MASK's alphaCutoff): the coverage computed above is
+    // 1 where it is >= opacityCutoff and 0 elsewhere, an all-or-nothing cut-out. 0: no threshold.
+    double opacityCutoff = 0.0;
+    // The coverage is also multiplied by the mesh's interpolated vertex alpha (Mesh::alphas,
+    // glTF's COLOR_0 alpha under alphaMode BLEND or MASK); 1 on shapes without them.
+    bool opacityFromVertexAlpha = false;
 
     static std::array<int, kColorSlots> noTextures() {
         std::array<int, kColorSlots> none;
@@ -151,7 +161,11 @@ struct Material {
         return opacityTexture >= 0;
     }
     // Some point of the surface lets what lies behind it show through.
-    bool partlyTransparent() const { return opacity < 1.0 || opacityTexture >= 0; }
+    // With a cutoff and nothing varying, the surface is either opaque or absent.
+    bool partlyTransparent() const {
+        if (opacityTexture >= 0 || opacityFromVertexAlpha) return true;
+        return opacityCutoff > 0.0 ? opacity < opacityCutoff : opacity < 1.0;
+    }
 
     MaterialType type() const { return static_cast<MaterialType>(kind.index()); }
     template <typename T>
@@ -167,8 +181,10 @@ struct Material {
         if (const auto* g = as<GlassMaterial>()) return g;
         return as<RoughGlassMaterial>();
     }
-    // Smooth or rough glass: a medium with an index inside, bounded by this surface.
+    // Smooth or rough glass: a medium with an index inside, bounded by this surface (thin-walled
+    // glass included; thinGlass() tells it apart).
     bool isDielectric() const { return glass() != nullptr; }
+    bool thinGlass() const { return glass() && glass()->thinWalled; }
     Color mirror() const {
         const auto* o = as<OpaqueMaterial>();
         return o ? o->kr : Color(0.0);

@@ -75,6 +75,15 @@ TEST_F(CliTest, OutOfRangeValue) {
         "lights[0].cutoff: expected a number of degrees in (0, 90], got -5");
 }
 
+// The camera's sampler is one of two names; --sampler needs the Monte Carlo renderer.
+TEST_F(CliTest, SamplerKeyAndOption) {
+    expectFailure(
+        "render " + write("sampler.json", R"({"camera": {"sampler": "halton"}})"),
+        "sampler.json:1:24: camera.sampler: unknown value \"halton\" (known: independent, sobol)");
+    expectFailure("render " + write("tiny.json", kTiny) + " --sampler independent",
+                  "--sampler need the Monte Carlo renderer");
+}
+
 TEST_F(CliTest, MissingSceneFile) {
     expectFailure("render " + dir_ + "/missing.json", "missing.json: cannot open the scene file");
 }

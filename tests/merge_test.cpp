@@ -31,24 +31,29 @@ std::int64_t maxUlps(const Image& a, const Image& b) {
     return worst;
 }
 
+// With either sampler: a Sobol sample depends on its index alone, not on the range's size.
 TEST(Merge, FilmsOfTwoRangesEqualTheSingleRunWithinOneUlp) {
     Scene scene = loadScene(std::string(SNELL_SOURCE_DIR) + "/scenes/frosted_sphere.json");
     scene.camera.width = 40;
     scene.camera.height = 30;
     const Accel accel(scene);
-    ProgressiveOptions options;
-    options.seed = 3;
-    options.maxSpp = 64;
-    const Film single = renderProgressive(scene, accel, options).film;
-    options.maxSpp = 23;
-    Film merged = renderProgressive(scene, accel, options).film;
-    options.sampleBegin = 23;
-    options.maxSpp = 41;
-    merged.merge(renderProgressive(scene, accel, options).film);
-    EXPECT_EQ(merged.totalSamples(), single.totalSamples());
-    const std::int64_t ulps = maxUlps(merged.image(), single.image());
-    std::printf("merge of 0:23 + 23:64 vs 0:64: max %lld ulp\n", static_cast<long long>(ulps));
-    EXPECT_LE(ulps, 1);
+    for (SamplerType sampler : {SamplerType::Sobol, SamplerType::Independent}) {
+        ProgressiveOptions options;
+        options.sampler = sampler;
+        options.seed = 3;
+        options.maxSpp = 64;
+        const Film single = renderProgressive(scene, accel, options).film;
+        options.maxSpp = 23;
+        Film merged = renderProgressive(scene, accel, options).film;
+        options.sampleBegin = 23;
+        options.maxSpp = 41;
+        merged.merge(renderProgressive(scene, accel, options).film);
+        EXPECT_EQ(merged.totalSamples(), single.totalSamples());
+        const std::int64_t ulps = maxUlps(merged.image(), single.image());
+        std::printf("%s: merge of 0:23 + 23:64 vs 0:64: max %lld ulp\n", toString(sampler),
+                    static_cast<long long>(ulps));
+        EXPECT_LE(ulps, 1) << toString(sampler);
+    }
 }
 
 class MergeCli : public ::testing::Test {
@@ -90,6 +95,7 @@ TEST_F(MergeCli, OverlappingMissingAndForeignRangesAreRejected) {
     ASSERT_EQ(render("--sample-range 20:30", "gap.exr").exitCode, 0);
     ASSERT_EQ(render("--sample-range 16:24 --seed 2", "seed.exr").exitCode, 0);
     ASSERT_EQ(render("--sample-range 16:24", "sphere.exr", "frosted_sphere.json").exitCode, 0);
+    ASSERT_EQ(render("--sample-range 16:24 --sampler independent", "white.exr").exitCode, 0);
     const std::string out = dir_ + "/out.exr";
     auto overlap = test::runSnell("merge " + dir_ + "/a.exr " + dir_ + "/overlap.exr -o " + out);
     EXPECT_NE(overlap.exitCode, 0);
@@ -104,6 +110,10 @@ TEST_F(MergeCli, OverlappingMissingAndForeignRangesAreRejected) {
     auto scene = test::runSnell("merge " + dir_ + "/a.exr " + dir_ + "/sphere.exr -o " + out);
     EXPECT_NE(scene.exitCode, 0);
     EXPECT_NE(scene.output.find("different scene or settings"), std::string::npos) << scene.output;
+    auto sampler = test::runSnell("merge " + dir_ + "/a.exr " + dir_ + "/white.exr -o " + out);
+    EXPECT_NE(sampler.exitCode, 0);
+    EXPECT_NE(sampler.output.find("sampler independent vs sobol"), std::string::npos)
+        << sampler.output;
     // The same file twice overlaps itself.
     auto twice = test::runSnell("merge " + dir_ + "/a.exr " + dir_ + "/a.exr -o " + out);
     EXPECT_NE(twice.exitCode, 0);

@@ -39,6 +39,7 @@ McPanel renderMonteCarlo(const Scene& scene, const FigureSettings& settings, int
     ProgressiveOptions options;
     options.threads = settings.threads;
     options.maxSpp = static_cast<std::uint64_t>(settings.samples(fullSpp));
+    options.sampler = scene.camera.sampler;
     McPanel out;
     const ProgressiveResult result = renderProgressive(
         scene, accel, options, [&](const PassReport& pass) { out.passes.push_back(pass); });

@@ -30,6 +30,7 @@ struct Part {
     SampleRange range;
     std::string sceneHash;
     std::string seed;
+    std::string sampler;
     std::string scene;
 };
 
@@ -60,6 +61,7 @@ Part readPart(const std::string& path) {
     }
     part.sceneHash = attribute(metadata, kMetaSceneHash);
     part.seed = attribute(metadata, "snell:seed");
+    part.sampler = attribute(metadata, "snell:sampler");
     part.scene = attribute(metadata, "snell:scene");
     return part;
 }
@@ -75,7 +77,8 @@ int runMerge(const MergeArgs& args) {
                             "rendered from a different scene or settings than " + first.path +
                                 " (scene hash " + p.sceneHash + " vs " + first.sceneHash +
                                 ", scene \"" + p.scene + "\" vs \"" + first.scene + "\", seed " +
-                                p.seed + " vs " + first.seed + ")");
+                                p.seed + " vs " + first.seed + ", sampler " + p.sampler + " vs " +
+                                first.sampler + ")");
         if (p.film.width() != first.film.width() || p.film.height() != first.film.height())
             throw UserError(SourceLocation{p.path, "", 0, 0},
                             "the image size differs from " + first.path);
@@ -105,6 +108,7 @@ int runMerge(const MergeArgs& args) {
                            {"snell:scene", first.scene},
                            {kMetaSceneHash, first.sceneHash},
                            {"snell:seed", first.seed},
+                           {"snell:sampler", first.sampler},
                            {kMetaSpp, std::to_string(spp)},
                            {kMetaEstimatedRelRmse, std::to_string(estimate.relativeRmse)},
                            {kMetaSampleRange, toString(range)},

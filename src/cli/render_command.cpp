@@ -2,7 +2,7 @@
 //              [--mode whitted|raster] [--shading flat|gouraud|phong] [--interp screen|perspective]
 //              ...
 //              [--mode mc] [--time-limit S] [--target-error E] [--adaptive] [--sample-range A:B]
-//              [--log FILE.csv] [--reference REF.exr]
+//              [--sampler sobol|independent] [--log FILE.csv] [--reference REF.exr]
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -40,6 +40,7 @@ struct RenderArgs {
     bool adaptive = false;
     std::string sampleRange, log, reference;
     std::string emitterSampling;  // --emitter-sampling: empty is mis
+    std::string sampler;          // --sampler: empty keeps the scene's (camera "sampler")
     std::string textureFilter;  // --texture-filter: empty keeps each texture's own
     DisplayTransform display;   // --exposure, --tonemap: PNG only
     bool listCameras = false;   // --list-cameras: print the scene's cameras, render nothing
@@ -74,6 +75,9 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     options.timeLimit = args.timeLimit;
     options.targetError = args.targetError;
     options.adaptive = args.adaptive;
+    options.sampler = args.sampler.empty()       ? scene.camera.sampler
+                      : args.sampler == "sobol" ? SamplerType::Sobol
+                                                : SamplerType::Independent;
     if (args.emitterSampling == "light") options.path.emitters = EmitterSampling::LightsOnly;
     if (args.emitterSampling == "bsdf") options.path.emitters = EmitterSampling::BsdfOnly;
     const bool openEnded = args.timeLimit > 0.0 || args.targetError > 0.0;
@@ -109,7 +113,8 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     key << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed
         << "|depth " << options.path.maxDepth << "|rr " << options.path.rouletteDepth << "|camera "
         << args.scene.camera << "|background " << args.scene.background
-        << (args.emitterSampling.empty() ? "" : "|emitters " + args.emitterSampling);
+        << (args.emitterSampling.empty() ? "" : "|emitters " + args.emitterSampling)
+        << "|sampler " << toString(options.sampler);
     const std::string sceneHash =
         hashHex(args.scene.path.empty() ? key.str() + "<default>" : key.str());
 
@@ -135,6 +140,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
         {"snell:scene", scene.source},
         {kMetaSceneHash, sceneHash},
         {"snell:seed", std::to_string(args.seed)},
+        {"snell:sampler", toString(options.sampler)},
         {kMetaSpp, std::to_string(last.spp)},
         {kMetaEstimatedRelRmse, std::to_string(last.estimate.relativeRmse)},
         {kMetaSampleRange, args.adaptive
@@ -234,10 +240,10 @@ int runRender(const RenderArgs& args) {
     printLimitations(scene, Renderer::Whitted);
     if (args.timeLimit > 0.0 || args.targetError > 0.0 || args.adaptive ||
         !args.sampleRange.empty() || !args.log.empty() || !args.reference.empty() ||
-        !args.emitterSampling.empty())
+        !args.emitterSampling.empty() || !args.sampler.empty())
         throw UserError(
-            "--time-limit, --target-error, --adaptive, --sample-range, --log, --reference and "
-            "--emitter-sampling need the "
+            "--time-limit, --target-error, --adaptive, --sample-range, --log, --reference, "
+            "--emitter-sampling and --sampler need the "
             "Monte Carlo renderer (--mode mc, chosen by itself for rough or milk glass)");
     checkMemoryFor(args, scene, Renderer::Whitted);
     const InterruptScope interrupt;
@@ -331,6 +337,11 @@ Command addRenderCommand(CLI::App& app) {
                     "mc: how emitters are found: mis (light and BSDF samples, power heuristic; "
                     "the default), light or bsdf (one technique alone, for comparisons)")
         ->check(CLI::IsMember({"mis", "light", "bsdf"}));
+    sub->add_option("--sampler", args->sampler,
+                    "mc: where each path's numbers come from: sobol (Owen-scrambled Sobol, "
+                    "stratified; the default) or independent (white noise); overrides the "
+                    "camera's \"sampler\"")
+        ->check(CLI::IsMember({"sobol", "independent"}));
     sub->add_option("--sample-range", args->sampleRange,
                     "mc: render samples A..B-1 of every pixel to an .exr, for `snell merge`");
     sub->add_option("--log", args->log,

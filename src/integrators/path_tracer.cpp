@@ -5,6 +5,7 @@
 
 #include "shadow_origin.h"
 #include "snell/accel/refine.h"
+#include "snell/integrators/sample_dimensions.h"
 #include "snell/sampling/distribution2d.h"
 #include "snell/scene/plan.h"
 #include "snell/shading/direct_light.h"
@@ -192,7 +193,8 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
             // Decals and opacity: the surface the path meets, passing partly transparent ones
             // stochastically (integrators/coincident_surfaces.h).
             int passes = 0;
-            found = layers_.stochasticSurface(o, d, *found, stream, passes);
+            SampleStream coins = stream.independentStream(dims::atBounce(depth, dims::kOpacity));
+            found = layers_.stochasticSurface(o, d, *found, coins, passes);
             for (; passes > 0; --passes) context.counts.add(kind);
         }
         if (!found) {
@@ -238,12 +240,17 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
                                                            c.sample.distance, context);
                             },
                             ambientReflectance(bsdf) * ambient_);
-            if (environment_)
+            if (environment_) {
+                stream.seek(dims::atBounce(depth, dims::kEnvironment));
                 L += beta * environmentLight(point, bsdf, wo, origins, stream, context);
-            if (!areaLights_.empty())
+            }
+            if (!areaLights_.empty()) {
+                stream.seek(dims::atBounce(depth, dims::kLightChoice));
                 L += beta * areaLights(point, bsdf, wo, origins, stream, context);
+            }
         }
 
+        stream.seek(dims::atBounce(depth, dims::kBsdfLobe));  // then kBsdfDirection
         const BsdfScatter scatter = sampleBsdf(bsdf, point, wo, stream);
         if (scatter.status == ScatterStatus::Lost) ++context.lostSamples;
         if (scatter.status != ScatterStatus::Scattered) break;
@@ -263,6 +270,7 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
             const double rr = maxComponent(beta * etaScale);
             if (rr < 1.0) {
                 const double q = std::max(0.0, 1.0 - rr);
+                stream.seek(dims::atBounce(depth, dims::kRoulette));
                 if (stream.next() < q) break;
                 beta /= 1.0 - q;
             }

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "snell/core/error.h"
+#include "snell/integrators/sample_dimensions.h"
 #include "snell/integrators/tiles.h"
 
 namespace snell {
@@ -105,11 +106,13 @@ std::string toString(const SampleRange& range) {
 }
 
 Color renderPixelSample(const PathTracer& tracer, const ProjectiveCamera& camera, int x, int y,
-                        std::uint64_t sampleIndex, std::uint64_t seed, PathContext& context) {
+                        std::uint64_t sampleIndex, std::uint64_t seed, PathContext& context,
+                        SamplerType sampler) {
     const std::uint64_t pixel =
         static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(camera.width) +
         static_cast<std::uint64_t>(x);
-    SampleStream stream(seed, pixel, sampleIndex);
+    SampleStream stream(seed, pixel, sampleIndex, sampler);
+    stream.seek(dims::kPixel);
     const double fx = x + stream.next(), fy = y + stream.next();
     const PixelCorners corners = tracer.footprints() ? pixelCorners(camera, x, y) : PixelCorners{};
     const CameraRay ray = camera.ray(fx, fy);
@@ -176,7 +179,7 @@ ProgressiveResult renderProgressive(const Scene& scene, const Accel& accel,
                     const std::size_t p = static_cast<std::size_t>(y) * width + x;
                     for (std::uint32_t k = 0; k < counts[p]; ++k) {
                         const Color L = renderPixelSample(tracer, camera, x, y, nextIndex[p]++,
-                                                          options.seed, context);
+                                                          options.seed, context, options.sampler);
                         if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film
                             ++tileNonFinite[static_cast<std::size_t>(tile.index)];
                             continue;

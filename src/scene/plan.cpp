@@ -194,7 +194,8 @@ Plan makePlan(const Scene& scene) {
     plan.stages.push_back(
         {"antialiasing", plan.antialiasing,
          stochastic ? "up to " + std::to_string(scene.camera.samplesPerPixel) +
-                          " Monte Carlo samples per pixel, each jittered over the pixel"
+                          " Monte Carlo samples per pixel, each jittered over the pixel (" +
+                          toString(scene.camera.sampler) + " sampler)"
          : plan.antialiasing
              ? std::to_string(scene.camera.samplesPerPixel) + " stratified samples per pixel"
              : "spp = 1: one ray through each pixel centre"});

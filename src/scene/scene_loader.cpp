@@ -65,6 +65,9 @@ void readCamera(ObjectReader r, Camera& camera) {
         r.integer("height", camera.height, 1, limits::kMaxImageSide, "an image height in pixels");
     camera.samplesPerPixel =
         r.integer("spp", camera.samplesPerPixel, 1, limits::kMaxSpp, "samples per pixel");
+    camera.sampler = r.choice<SamplerType>(
+        "sampler", camera.sampler,
+        {{"sobol", SamplerType::Sobol}, {"independent", SamplerType::Independent}});
     const Vec3 view = camera.target - camera.position;
     if (glm::length(view) == 0.0) r.fail("the camera's target equals its position");
     if (glm::length(glm::cross(view, camera.up)) <=

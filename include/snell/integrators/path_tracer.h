@@ -83,8 +83,9 @@ class PathTracer {
   public:
     PathTracer(const Scene& scene, const Accel& accel, const PathOptions& options = {});
 
-    // One sample of the radiance arriving at `origin` along -dir (dir unit). The random
-    // numbers come from `stream` in a fixed order, so a (pixel, sample) key fixes the path.
+    // One sample of the radiance arriving at `origin` along -dir (dir unit). Each decision
+    // draws its own dimension of `stream` (integrators/sample_dimensions.h), so a (pixel,
+    // sample) key fixes the path.
     // `pixel`: the pixel's corner rays, for textures filtered over the pixel footprint.
     Color radiance(const Vec3& origin, const Vec3& dir, SampleStream& stream, PathContext& context,
                    const PixelCorners& pixel = {}) const;

@@ -4,8 +4,9 @@
 // holds: a maximum sample count, a time limit, or a target estimated relative RMSE,
 // whichever comes first; or a cancel flag (SIGINT) set between passes.
 //
-// Determinism: sample k of pixel p is the pure function SampleStream(seed, p, k) of
-// its key (sampling/rng.h) and each pixel's samples are added to its statistics in
+// Determinism: sample k of pixel p is the pure function SampleStream(seed, p, k, sampler) of
+// its key (sampling/rng.h; the Sobol sampler's points too never depend on the sample count)
+// and each pixel's samples are added to its statistics in
 // order of k by one thread, so the film is bitwise identical at any thread count and
 // tile order. With uniform sampling every pixel holds samples [sampleBegin, sampleEnd),
 // so films of disjoint ranges merge into the film of their union (snell merge).
@@ -32,6 +33,9 @@ namespace snell {
 struct ProgressiveOptions {
     int threads = 0;         // 0: all hardware threads
     std::uint64_t seed = 0;  // keys every random number
+    // Where the path's numbers come from (sampling/rng.h). Sobol wins on the frosted scenes:
+    // RMSE^2 at equal spp in docs/performance.md, "Sampler".
+    SamplerType sampler = SamplerType::Sobol;
     // Samples [sampleBegin, sampleBegin + maxSpp) of every pixel (uniform sampling); with
     // adaptive sampling, maxSpp bounds the average samples per pixel.
     std::uint64_t sampleBegin = 0;
@@ -80,10 +84,11 @@ ProgressiveResult renderProgressive(const Scene& scene, const Accel& accel,
                                     const ProgressiveOptions& options,
                                     const std::function<void(const PassReport&)>& onPass = {});
 
-// One sample of pixel (x, y): film position jittered uniformly inside the pixel by the
-// stream's first two dimensions, then a path. Exposed for tests.
+// One sample of pixel (x, y): film position jittered inside the pixel by the stream's first
+// two dimensions (integrators/sample_dimensions.h), then a path. Exposed for tests.
 Color renderPixelSample(const PathTracer& tracer, const ProjectiveCamera& camera, int x, int y,
-                        std::uint64_t sampleIndex, std::uint64_t seed, PathContext& context);
+                        std::uint64_t sampleIndex, std::uint64_t seed, PathContext& context,
+                        SamplerType sampler);
 
 // The per-pass log (`snell render --log FILE.csv`): a header and one row per pass.
 // Columns: pass, seconds, spp, est_rmse, est_rel_rmse, median_pixel_rel_error and, with a

@@ -14,6 +14,7 @@
 #include "snell/core/math.h"
 #include "snell/lights/light.h"
 #include "snell/materials/material.h"
+#include "snell/sampling/rng.h"
 #include "snell/textures/texture_spec.h"
 
 namespace snell {
@@ -37,6 +38,7 @@ struct Camera {
     int width = 640;                     // image width, pixels
     int height = 480;                    // image height, pixels
     int samplesPerPixel = 1;             // stratified jittered samples per pixel (1 = pixel centre)
+    SamplerType sampler = SamplerType::Sobol;  // Monte Carlo: where a path's numbers come from
 };
 
 const char* toString(Projection);

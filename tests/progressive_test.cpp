@@ -51,6 +51,9 @@ bool sameFilm(const Film& a, const Film& b) {
 //  samples shift the random sequence). Without it the estimated RMSE falls smoothly at
 //  seeds 1 to 6 (measured at 24x18, 16..256 spp) and the checker seen through the glass
 //  remains the integrand.
+// The estimate assumes independent samples, so the check runs with the independent
+// sampler; with Sobol samples (stratified) the true error may only be lower than the
+// estimate, which the last loop checks.
 TEST(Progressive, ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth) {
     Scene scene = testScene(24, 18);
     scene.lights.clear();
@@ -62,6 +65,7 @@ TEST(Progressive, ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth) {
     const Image reference = render(scene, referenceOptions).film.image();
 
     ProgressiveOptions options;
+    options.sampler = SamplerType::Independent;
     options.seed = 1;
     options.maxSpp = 1024;
     options.maxPassSpp = 1 << 20;  // passes double: 1, 2, 4, ..., 1024 spp in all
@@ -84,6 +88,14 @@ TEST(Progressive, ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth) {
     const double slope = logLogSlope(spp, estimated);
     std::printf("estimated RMSE slope over 16..1024 spp: %.4f (ideal -0.5)\n", slope);
     EXPECT_NEAR(slope, -0.5, 0.08);
+
+    options.sampler = SamplerType::Sobol;
+    for (const PassReport& r : render(scene, options).passes) {
+        if (r.spp < 16) continue;
+        const double factor = r.truth->rmse / r.estimate.rmse;
+        std::printf("sobol: spp %6.0f  true/estimated %.3f\n", r.spp, factor);
+        EXPECT_LT(factor, 1.1) << "sobol at " << r.spp << " spp";
+    }
 }
 
 TEST(Progressive, BitwiseIdenticalWithOneAndTwoThreads) {

@@ -24,7 +24,11 @@ TEST(Sobol, FirstPointsOfTheUnscrambledSequence) {
         EXPECT_EQ(sobol::toUnit(sobol::dimension0(i)), d0[i]) << i;
         EXPECT_EQ(sobol::toUnit(sobol::dimension1(i)), d1[i]) << i;
     }
-    EXPECT_EQ(sobol::dimension1(0xffffffffu), 0x80000000u);  // the Pascal row of 2^32 - 1
+    // Every index bit set: digit j is sum_m C(m, j) = C(32, j + 1) mod 2 (the hockey stick
+    // identity; Lucas: odd only for j + 1 = 32), so only the last digit, 2^-32.
+    EXPECT_EQ(sobol::dimension1(0xffffffffu), 1u);
+    EXPECT_EQ(sobol::dimension1(0x80000000u), 0xffffffffu);  // the direction number v_32
+    EXPECT_EQ(sobol::dimension1(0x00010000u), 0x80008000u);  // v_17: row 16 of Pascal mod 2
 }
 
 // Whether points[i] for i < n (n = 2^k) form a (0,k,2)-net in base 2: every elementary
@@ -64,8 +68,9 @@ std::vector<std::pair<double, double>> pairPoints(std::uint64_t seed, std::uint6
 TEST(Sobol, FirstPowerOfTwoSamplesOfEachPairAreANet) {
     for (std::uint64_t pixel : {0ull, 1ull, 777ull})
         for (std::uint64_t dimension :
-             {dims::kPixel, dims::atBounce(0, dims::kRoulette), dims::atBounce(0, dims::kBsdfDirection),
-              dims::atBounce(3, dims::kLightPosition), dims::atBounce(40, dims::kEnvironment)}) {
+             {dims::kPixel, dims::atBounce(0, dims::kRoulette),
+              dims::atBounce(0, dims::kBsdfDirection), dims::atBounce(3, dims::kLightPosition),
+              dims::atBounce(40, dims::kEnvironment)}) {
             const auto points = pairPoints(9, pixel, dimension, 0, 1024);
             for (int k = 0; k <= 10; ++k)
                 EXPECT_TRUE(isNet(points, k))

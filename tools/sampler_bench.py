@@ -13,16 +13,19 @@ prints per spp the MSE of each sampler, averaged over --seeds, and their ratio:
     MSE     measured MSE against reference A minus the reference's own MSE, which is half the
             MSE between the two references (their errors are independent). The correction
             needs no 1/N law, which the Sobol sampler does not follow.
-    ratio   MSE independent / MSE sobol: how many times fewer samples Sobol needs for the
-            same error at that spp (equal spp; the cost per sample is the same, see
-            docs/performance.md, "Sampler").
+    ratio   MSE independent / MSE sobol at equal spp, and its standard error from the
+            spread over the seeds (first-order propagation). The frosted scenes' point
+            light, seen through narrow GGX lobes, gives rare samples ~100 times the image
+            mean: the MSE of one render is heavy-tailed, hence many seeds.
     s/Msample  render seconds per million samples of each sampler, from the logs.
 
-Images and logs go to --dir (references are reused when present). Not part of CI.
+Images and logs go to --dir; references and test renders whose log is there are reused (clear
+--dir after changing snell). Not part of CI.
 """
 import argparse
 import csv
 import json
+import math
 import os
 import subprocess
 import sys
@@ -65,7 +68,7 @@ def main():
 
     print(f"# {args.width}x{args.width}, references at {args.ref_spp} spp (sobol), "
           f"test seeds {args.seeds}")
-    print("scene,roughness,spp,mse_independent,mse_sobol,ratio,ref_mse,"
+    print("scene,roughness,spp,mse_independent,mse_sobol,ratio,ratio_stderr,ref_mse,"
           "s_per_Msample_independent,s_per_Msample_sobol")
     for scene_path in args.scenes:
         with open(scene_path) as f:
@@ -88,25 +91,35 @@ def main():
                 render(variant, ref_b, args.ref_spp, "sobol", 1002,
                        ("--reference", ref_a, "--log", ref_log))
             ref_mse = float(read_log(ref_log)[-1]["true_rmse"]) ** 2 / 2.0
-            mse = {s: {n: 0.0 for n in args.spp} for s in samplers}
+            mse = {s: {n: [] for n in args.spp} for s in samplers}
             speed = {s: 0.0 for s in samplers}
             for sampler in samplers:
                 for seed in args.seeds:
                     out = os.path.join(args.dir, f"{tag}_{sampler}_{seed}.exr")
                     log = out + ".csv"
-                    render(variant, out, max(args.spp), sampler, seed,
-                           ("--reference", ref_a, "--log", log))
+                    if not os.path.exists(log):
+                        render(variant, out, max(args.spp), sampler, seed,
+                               ("--reference", ref_a, "--log", log))
                     rows = read_log(log)
                     for row in rows:
                         n = round(float(row["spp"]))
                         if n in mse[sampler]:
-                            mse[sampler][n] += (float(row["true_rmse"]) ** 2 - ref_mse) / len(
-                                args.seeds)
+                            mse[sampler][n].append(float(row["true_rmse"]) ** 2 - ref_mse)
                     samples = float(rows[-1]["spp"]) * args.width * args.width
                     speed[sampler] += float(rows[-1]["seconds"]) / samples * 1e6 / len(args.seeds)
+            def mean_and_error(values):
+                m = sum(values) / len(values)
+                if len(values) < 2:
+                    return m, float("nan")
+                var = sum((v - m) ** 2 for v in values) / (len(values) - 1)
+                return m, math.sqrt(var / len(values))
+
             for n in args.spp:
-                a, b = mse["independent"][n], mse["sobol"][n]
-                print(f"{name},{roughness},{n},{a:.4g},{b:.4g},{a / b:.3f},{ref_mse:.3g},"
+                a, ea = mean_and_error(mse["independent"][n])
+                b, eb = mean_and_error(mse["sobol"][n])
+                ratio = a / b
+                error = ratio * math.sqrt((ea / a) ** 2 + (eb / b) ** 2)
+                print(f"{name},{roughness},{n},{a:.4g},{b:.4g},{ratio:.3f},{error:.3f},{ref_mse:.3g},"
                       f"{speed['independent']:.3f},{speed['sobol']:.3f}", flush=True)
 
 

@@ -41,10 +41,10 @@ struct RenderArgs {
     std::string sampleRange, log, reference;
     std::string emitterSampling;  // --emitter-sampling: empty is mis
     std::string sampler;          // --sampler: empty keeps the scene's (camera "sampler")
-    std::string textureFilter;  // --texture-filter: empty keeps each texture's own
-    DisplayTransform display;   // --exposure, --tonemap: PNG only
-    bool listCameras = false;   // --list-cameras: print the scene's cameras, render nothing
-    std::string memoryLimit;    // --memory-limit: empty for the available memory
+    std::string textureFilter;    // --texture-filter: empty keeps each texture's own
+    DisplayTransform display;     // --exposure, --tonemap: PNG only
+    bool listCameras = false;     // --list-cameras: print the scene's cameras, render nothing
+    std::string memoryLimit;      // --memory-limit: empty for the available memory
 };
 
 // The memory check before the renderer allocates (scene/memory_estimate.h).
@@ -75,7 +75,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     options.timeLimit = args.timeLimit;
     options.targetError = args.targetError;
     options.adaptive = args.adaptive;
-    options.sampler = args.sampler.empty()       ? scene.camera.sampler
+    options.sampler = args.sampler.empty()      ? scene.camera.sampler
                       : args.sampler == "sobol" ? SamplerType::Sobol
                                                 : SamplerType::Independent;
     if (args.emitterSampling == "light") options.path.emitters = EmitterSampling::LightsOnly;
@@ -113,8 +113,8 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     key << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed
         << "|depth " << options.path.maxDepth << "|rr " << options.path.rouletteDepth << "|camera "
         << args.scene.camera << "|background " << args.scene.background
-        << (args.emitterSampling.empty() ? "" : "|emitters " + args.emitterSampling)
-        << "|sampler " << toString(options.sampler);
+        << (args.emitterSampling.empty() ? "" : "|emitters " + args.emitterSampling) << "|sampler "
+        << toString(options.sampler);
     const std::string sceneHash =
         hashHex(args.scene.path.empty() ? key.str() + "<default>" : key.str());
 

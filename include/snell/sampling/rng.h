@@ -12,6 +12,7 @@
 // Both give any sample index on its own: the values never depend on the sample count.
 #include <cstdint>
 
+#include "snell/sampling/sampler_type.h"
 #include "snell/sampling/sobol.h"
 
 namespace snell {
@@ -26,12 +27,6 @@ constexpr std::uint64_t mix64(std::uint64_t x) {
     return x;
 }
 
-enum class SamplerType { Independent, Sobol };
-
-constexpr const char* toString(SamplerType type) {
-    return type == SamplerType::Sobol ? "sobol" : "independent";
-}
-
 // The stream of one (pixel, sample): next() walks the dimensions 0, 1, 2, ...; seek() jumps
 // to a given one, so a decision can own a fixed dimension (integrators/sample_dimensions.h).
 class SampleStream {
@@ -43,9 +38,9 @@ class SampleStream {
         if (type_ != SamplerType::Sobol) return;
         // The scrambles belong to the pixel (not the sample); a sample index past 2^32 starts
         // another, independently scrambled sequence.
-        scrambleKey_ = mix64(mix64(mix64(seed + 0x632be59bd9b4e019ULL) ^ pixelIndex) ^
-                             (sampleIndex >> 32));
-        index_ = static_cast<std::uint32_t>(sampleIndex);
+        scrambleKey_ =
+            mix64(mix64(mix64(seed + 0x632be59bd9b4e019ULL) ^ pixelIndex) ^ (sampleIndex >> 32));
+        reversedIndex_ = sobol::reverseBits(static_cast<std::uint32_t>(sampleIndex));
     }
 
     // The value of the current dimension in [0, 1), then the next dimension.
@@ -69,25 +64,34 @@ class SampleStream {
     explicit SampleStream(std::uint64_t key) : key_(key), type_(SamplerType::Independent) {}
 
     // Burley 2020, listing 4 (sampling/sobol.h): the pair's shuffled index, then the
-    // coordinate's own scramble.
+    // coordinate's own scramble, owenScramble(x) = R(s(R(x))) with R = reverseBits. Worked on
+    // reversed bits, two reversals of the five cancel: R(dimension0(i)) = i, and
+    // R(dimension1(i)) comes from its own table.
     std::uint32_t sobolBits(std::uint64_t dimension) {
         const std::uint64_t pair = dimension >> 1;
         if (pair != shuffledPair_) {  // the two dimensions of a pair share their shuffle
             shuffledPair_ = pair;
-            shuffled_ = sobol::owenScramble(
-                index_, static_cast<std::uint32_t>(mix64(scrambleKey_ ^ mix64(2 * pair + 1))));
+            shuffled_ = sobol::reverseBits(
+                sobol::owenScrambleReversed(reversedIndex_, scrambleSeed(2 * pair + 1)));
         }
-        const std::uint32_t x = (dimension & 1) != 0 ? sobol::dimension1(shuffled_)
-                                                     : sobol::dimension0(shuffled_);
-        return sobol::owenScramble(
-            x, static_cast<std::uint32_t>(mix64(scrambleKey_ + mix64(2 * dimension + 2))));
+        const std::uint32_t reversed =
+            (dimension & 1) != 0 ? sobol::dimension1Reversed(shuffled_) : shuffled_;
+        return sobol::reverseBits(
+            sobol::owenScrambleReversed(reversed, scrambleSeed(2 * dimension + 2)));
+    }
+    // The seed of scramble k (odd k for pairs, even for dimensions: never the same): the high
+    // half of a multiplicative hash of the pixel's random key and a Weyl step, full mix64
+    // costing as much as the scramble itself.
+    std::uint32_t scrambleSeed(std::uint64_t k) const {
+        return static_cast<std::uint32_t>(
+            ((scrambleKey_ ^ (k * 0x9e3779b97f4a7c15ULL)) * 0xd6e8feb86659fd93ULL) >> 32);
     }
 
     std::uint64_t key_;
     std::uint64_t dimension_ = 0;
     SamplerType type_;
     std::uint64_t scrambleKey_ = 0;
-    std::uint32_t index_ = 0;
+    std::uint32_t reversedIndex_ = 0;
     std::uint32_t shuffled_ = 0;
     std::uint64_t shuffledPair_ = ~std::uint64_t{0};
 };

@@ -14,7 +14,7 @@
 #include "snell/core/math.h"
 #include "snell/lights/light.h"
 #include "snell/materials/material.h"
-#include "snell/sampling/rng.h"
+#include "snell/sampling/sampler_type.h"
 #include "snell/textures/texture_spec.h"
 
 namespace snell {

@@ -52,8 +52,9 @@ bool sameFilm(const Film& a, const Film& b) {
 //  seeds 1 to 6 (measured at 24x18, 16..256 spp) and the checker seen through the glass
 //  remains the integrand.
 // The estimate assumes independent samples, so the check runs with the independent
-// sampler; with Sobol samples (stratified) the true error may only be lower than the
-// estimate, which the last loop checks.
+// sampler. Sobol samples are stratified: their true error is lower than the estimate
+// (measured 0.43-0.57 times it over 16..1024 spp); the last loop asks for below 0.8, which
+// a sampler that did not stratify (a ratio near 1) would miss.
 TEST(Progressive, ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth) {
     Scene scene = testScene(24, 18);
     scene.lights.clear();
@@ -94,13 +95,16 @@ TEST(Progressive, ErrorFallsAsOneOverSqrtSppAndEstimateMatchesTruth) {
         if (r.spp < 16) continue;
         const double factor = r.truth->rmse / r.estimate.rmse;
         std::printf("sobol: spp %6.0f  true/estimated %.3f\n", r.spp, factor);
-        EXPECT_LT(factor, 1.1) << "sobol at " << r.spp << " spp";
+        EXPECT_LT(factor, 0.8) << "sobol at " << r.spp << " spp";
     }
 }
 
-TEST(Progressive, BitwiseIdenticalWithOneAndTwoThreads) {
+// Bitwise equal films at one and two threads and for any pass schedule.
+void expectSameFilmAtAnyThreadCountAndSchedule(SamplerType sampler) {
+    SCOPED_TRACE(toString(sampler));
     const Scene scene = testScene(37, 23, "frosted_sphere.json");  // not a multiple of the tile
     ProgressiveOptions options;
+    options.sampler = sampler;
     options.seed = 5;
     options.maxSpp = 12;
     options.threads = 1;
@@ -115,6 +119,11 @@ TEST(Progressive, BitwiseIdenticalWithOneAndTwoThreads) {
     EXPECT_TRUE(sameFilm(render(scene, single).film, one.film));
     options.seed = 6;
     EXPECT_FALSE(sameFilm(render(scene, options).film, one.film));
+}
+
+TEST(Progressive, BitwiseIdenticalWithOneAndTwoThreads) {
+    for (SamplerType sampler : {SamplerType::Sobol, SamplerType::Independent})
+        expectSameFilmAtAnyThreadCountAndSchedule(sampler);
 }
 
 TEST(Progressive, SampleRangeHoldsExactlyThoseSamples) {

@@ -135,7 +135,7 @@ class PathTracer {
     std::vector<AreaLightSampler> areaLights_;       // every emitter (lights/area_light.h)
     std::optional<Distribution2D> areaLightChoice_;  // one row: an emitter by its power
     std::vector<int> areaLightOf_;                   // per object: its index in areaLights_, or -1
-    CoincidentSurfaces layers_;                      // decal priorities and opacity
+    CoincidentSurfaces layers_;  // decal priorities and opacity
 };
 
 }  // namespace snell

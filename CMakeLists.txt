@@ -104,7 +104,7 @@ set(SNELL_STAT_TESTS
     PathTracer.SmoothGlassAgreesWithWhitted)
 set(SNELL_VALIDATE_TESTS RefractionValidation.* Plate*)
 set(SNELL_CLI_TESTS
-    CliTest.* MergeCli.* ProgressiveCli.* FiguresCli.* GltfLoader.CliRendersAGltfFileAndPrintsWarnings
+    CliTest.* MergeCli.* CropCli.* ProgressiveCli.* FiguresCli.* GltfLoader.CliRendersAGltfFileAndPrintsWarnings
     ImageFile.SnellLoadsOpenImageIoOnlyForTheFormatsThatNeedIt
     GltfScene.ListCamerasAndChooseOneOnTheCommandLine
     Signals/InterruptCli.* FaultCli.* HonestOutputCli.*)

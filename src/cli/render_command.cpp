@@ -3,10 +3,13 @@
 //              ...
 //              [--mode mc] [--time-limit S] [--target-error E] [--adaptive] [--sample-range A:B]
 //              [--log FILE.csv] [--reference REF.exr]
+//              [--crop X0:X1,Y0:Y1]
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "commands.h"
@@ -19,6 +22,7 @@
 #include "snell/core/limits.h"
 #include "snell/integrators/progressive.h"
 #include "snell/integrators/render.h"
+#include "snell/integrators/render_parts.h"
 #include "snell/raster/rasterizer.h"
 
 namespace snell::cli {
@@ -40,16 +44,52 @@ struct RenderArgs {
     bool adaptive = false;
     std::string sampleRange, log, reference;
     std::string emitterSampling;  // --emitter-sampling: empty is mis
-    std::string textureFilter;  // --texture-filter: empty keeps each texture's own
-    DisplayTransform display;   // --exposure, --tonemap: PNG only
-    bool listCameras = false;   // --list-cameras: print the scene's cameras, render nothing
-    std::string memoryLimit;    // --memory-limit: empty for the available memory
+    std::string textureFilter;    // --texture-filter: empty keeps each texture's own
+    DisplayTransform display;     // --exposure, --tonemap: PNG only
+    bool listCameras = false;     // --list-cameras: print the scene's cameras, render nothing
+    std::string memoryLimit;      // --memory-limit: empty for the available memory
+    std::string crop;             // --crop X0:X1,Y0:Y1: empty for the whole image
 };
 
+// The render's crop (image/crop.h), checked against the image size; none without --crop.
+std::optional<PixelRect> cropOf(const RenderArgs& args, const Scene& scene) {
+    if (args.crop.empty()) return std::nullopt;
+    const PixelRect crop = parseCrop(args.crop);
+    checkCropInside(crop, scene.camera.width, scene.camera.height);
+    return crop;
+}
+
+// The size the summary line names: "64x48", or "32x16 crop 0:32,0:16 of 64x48".
+std::string sizeText(const Scene& scene, const std::optional<PixelRect>& crop) {
+    const std::string full =
+        std::to_string(scene.camera.width) + "x" + std::to_string(scene.camera.height);
+    if (!crop) return full;
+    return std::to_string(crop->width()) + "x" + std::to_string(crop->height()) + " crop " +
+           toString(*crop) + " of " + full;
+}
+
+// Where a crop's EXR says it lies (its data and display windows); PNG output ignores it.
+void recordCrop(const std::optional<PixelRect>& crop, const Scene& scene, ImageMetadata& metadata) {
+    if (crop) metadata.crop = CropWindow{*crop, scene.camera.width, scene.camera.height};
+}
+
+// The scene hash (kMetaSceneHash) that snell merge compares between parts: the scene file's
+// bytes, the renderer's `settings` (every option that changes its pixels; not --crop,
+// --sample-range, --threads or the output) and the scene options of the command line.
+std::string sceneHash(const RenderArgs& args, const std::string& settings) {
+    std::ostringstream key;
+    if (!args.scene.path.empty()) key << std::ifstream(args.scene.path, std::ios::binary).rdbuf();
+    key << settings << "|camera " << args.scene.camera << "|background " << args.scene.background
+        << (args.textureFilter.empty() ? "" : "|filter " + args.textureFilter);
+    return hashHex(args.scene.path.empty() ? key.str() + "<default>" : key.str());
+}
+
 // The memory check before the renderer allocates (scene/memory_estimate.h).
-void checkMemoryFor(const RenderArgs& args, const Scene& scene, Renderer renderer) {
+void checkMemoryFor(const RenderArgs& args, const Scene& scene, Renderer renderer,
+                    const std::optional<PixelRect>& crop) {
     RenderShape shape;
     shape.renderer = renderer;
+    if (crop) shape.pixels = crop->pixelCount();
     shape.exrOutput = lowercaseExtension(args.output) == ".exr";
     shape.reference = !args.reference.empty();
     shape.tessellation = args.raster.tessellation;
@@ -65,10 +105,16 @@ void printLimitations(const Scene& scene, Renderer renderer) {
         std::fprintf(stderr, "snell: %s: %s\n", toString(renderer), note.c_str());
 }
 
-int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
+int runMonteCarloRender(const RenderArgs& args, const Scene& scene,
+                        const std::optional<PixelRect>& crop) {
     printLimitations(scene, Renderer::MonteCarlo);
-    checkMemoryFor(args, scene, Renderer::MonteCarlo);
+    checkMemoryFor(args, scene, Renderer::MonteCarlo, crop);
+    if (crop && args.adaptive)
+        throw UserError(
+            "--adaptive cannot be combined with --crop: a crop would spend its samples by its own "
+            "variance, not as the full render does, and adaptive renders do not merge");
     ProgressiveOptions options;
+    options.crop = crop;
     options.threads = args.threads;
     options.seed = args.seed;
     options.timeLimit = args.timeLimit;
@@ -94,7 +140,8 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     if (!args.reference.empty()) {
         reference = readImage(args.reference);
         compareToReference(Image(scene.camera.width, scene.camera.height),
-                           reference);  // size check up front
+                           reference);  // size check up front: the full image's
+        if (crop) reference = cropImage(reference, *crop);
         options.reference = &reference;
     }
     std::ofstream log;
@@ -103,15 +150,10 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
         if (!log) throw UserError(SourceLocation{args.log, "", 0, 0}, "cannot write the log file");
         log << passLogHeader(options.reference != nullptr) << "\n" << std::flush;
     }
-    // The scene hash: the scene text and every setting that changes the samples.
-    std::ostringstream key;
-    if (!args.scene.path.empty()) key << std::ifstream(args.scene.path, std::ios::binary).rdbuf();
-    key << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed
-        << "|depth " << options.path.maxDepth << "|rr " << options.path.rouletteDepth << "|camera "
-        << args.scene.camera << "|background " << args.scene.background
-        << (args.emitterSampling.empty() ? "" : "|emitters " + args.emitterSampling);
-    const std::string sceneHash =
-        hashHex(args.scene.path.empty() ? key.str() + "<default>" : key.str());
+    std::ostringstream settings;  // every setting that changes the samples
+    settings << "|mc1|" << scene.camera.width << "x" << scene.camera.height << "|seed " << args.seed
+             << "|depth " << options.path.maxDepth << "|rr " << options.path.rouletteDepth
+             << (args.emitterSampling.empty() ? "" : "|emitters " + args.emitterSampling);
 
     const InterruptScope interrupt;
     const Accel accel(scene);
@@ -133,7 +175,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     metadata.attributes = {
         {"snell:integrator", "mc"},
         {"snell:scene", scene.source},
-        {kMetaSceneHash, sceneHash},
+        {kMetaSceneHash, sceneHash(args, settings.str())},
         {"snell:seed", std::to_string(args.seed)},
         {kMetaSpp, std::to_string(last.spp)},
         {kMetaEstimatedRelRmse, std::to_string(last.estimate.relativeRmse)},
@@ -147,6 +189,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
                              std::to_string(last.spp) + " spp",
                          metadata);
     const bool exr = lowercaseExtension(args.output) == ".exr";
+    recordCrop(crop, scene, metadata);
     if (exr) {
         recordDisplayTransform(args.display, false, metadata);
         writeFilm(args.output, result.film, metadata);  // with the statistics channels, mergeable
@@ -158,10 +201,10 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     const RayCounts& c = result.counts;
     std::fprintf(
         stderr,
-        "wrote %s (%dx%d, mc, samples %s, stopped by %s): rays %llu (primary %llu, shadow %llu, "
+        "wrote %s (%s, mc, samples %s, stopped by %s): rays %llu (primary %llu, shadow %llu, "
         "reflection "
         "%llu, refraction %llu), BVH %.3f s%s%s\n",
-        args.output.c_str(), scene.camera.width, scene.camera.height,
+        args.output.c_str(), sizeText(scene, crop).c_str(),
         args.adaptive ? "adaptive"
                       : toString(SampleRange{result.sampleBegin, result.sampleEnd}).c_str(),
         toString(result.stopReason), static_cast<unsigned long long>(c.total()),
@@ -179,27 +222,45 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene) {
     return interrupt.exitStatus();
 }
 
-int runRasterRender(const RenderArgs& args, Scene& scene) {
+// The rasterizer's settings for the scene hash: every option that changes its pixels.
+std::string rasterSettings(const RasterOptions& o, const Scene& scene) {
+    std::ostringstream settings;
+    settings << std::setprecision(17) << "|raster1|" << scene.camera.width << "x"
+             << scene.camera.height << "|" << toString(o.shading) << "|"
+             << toString(o.interpolation) << "|sphere " << o.tessellation.sphereRings << "x"
+             << o.tessellation.sphereSegments << "|normals "
+             << static_cast<int>(o.tessellation.normals) << "|crease " << o.tessellation.creaseAngle
+             << "|shadows " << o.shadows << "|map " << o.shadowMaps.size << " "
+             << o.shadowMaps.normalOffset << " " << o.shadowMaps.depthBias << "|cull "
+             << o.backFaceCulling << "|near " << o.zNear << "|far " << o.zFar;
+    return settings.str();
+}
+
+int runRasterRender(const RenderArgs& args, Scene& scene, const std::optional<PixelRect>& crop) {
     RasterOptions options = args.raster;
     options.threads = args.threads;
     printLimitations(scene, Renderer::Raster);
-    checkMemoryFor(args, scene, Renderer::Raster);
+    checkMemoryFor(args, scene, Renderer::Raster, crop);
+    options.crop = crop;
     const InterruptScope interrupt;  // a frame is short: a signal lets it finish, then exits
     const RasterResult result = renderRaster(scene, options);
     ImageMetadata metadata;
+    metadata.attributes = {{"snell:integrator", "raster"},
+                           {"snell:scene", scene.source},
+                           {kMetaSceneHash, sceneHash(args, rasterSettings(options, scene))}};
+    recordCrop(crop, scene, metadata);
     if (interrupt.interrupted())
         noteInterruption(interrupt, "arrived during the frame, which was finished", metadata);
     writeRender(args.output, result.image, args.display, metadata);
     const RasterStats& s = result.stats;
     std::fprintf(stderr,
-                 "wrote %s (%dx%d, raster, %s shading, %s interpolation): %.3f s (tessellation "
+                 "wrote %s (%s, raster, %s shading, %s interpolation): %.3f s (tessellation "
                  "%.3f s, %d shadow views %.3f s, draw %.3f s), %lld triangles (%lld culled, "
                  "%lld clipped, %lld outside), %lld fragments\n",
-                 args.output.c_str(), scene.camera.width, scene.camera.height,
-                 toString(options.shading), toString(options.interpolation),
-                 s.tessellateSeconds + s.frameSeconds(), s.tessellateSeconds, s.shadowViews,
-                 s.shadowSeconds, s.drawSeconds, s.triangles, s.culled, s.clipped, s.outside,
-                 s.fragments);
+                 args.output.c_str(), sizeText(scene, crop).c_str(), toString(options.shading),
+                 toString(options.interpolation), s.tessellateSeconds + s.frameSeconds(),
+                 s.tessellateSeconds, s.shadowViews, s.shadowSeconds, s.drawSeconds, s.triangles,
+                 s.culled, s.clipped, s.outside, s.fragments);
     // The one-line summary on stdout, as the whitted and mc renders print theirs.
     std::printf("summary: raster, %s shading, %.3f s, %lld fragments\n", toString(options.shading),
                 s.tessellateSeconds + s.frameSeconds(), s.fragments);
@@ -217,7 +278,8 @@ int runRender(const RenderArgs& args) {
     if (args.spp > 0) scene.camera.samplesPerPixel = args.spp;
     applyTextureFilter(scene, args.textureFilter);
     checkWritableImagePath(args.output);  // fail before rendering, not after
-    if (args.mode == "raster") return runRasterRender(args, scene);  // no plan stages, no BVH
+    const std::optional<PixelRect> crop = cropOf(args, scene);
+    if (args.mode == "raster") return runRasterRender(args, scene, crop);  // no plan stages, no BVH
 
     const Plan plan = makePlan(scene);
     const bool monteCarlo = args.mode == "mc" || (!args.modeGiven && plan.monteCarlo);
@@ -230,7 +292,7 @@ int runRender(const RenderArgs& args) {
                         (monteCarlo ? "Monte Carlo" : "Whitted") +
                         " renderer traces the scene's own geometry, normals and shadow rays");
     }
-    if (monteCarlo) return runMonteCarloRender(args, scene);
+    if (monteCarlo) return runMonteCarloRender(args, scene, crop);
     printLimitations(scene, Renderer::Whitted);
     if (args.timeLimit > 0.0 || args.targetError > 0.0 || args.adaptive ||
         !args.sampleRange.empty() || !args.log.empty() || !args.reference.empty() ||
@@ -239,19 +301,26 @@ int runRender(const RenderArgs& args) {
             "--time-limit, --target-error, --adaptive, --sample-range, --log, --reference and "
             "--emitter-sampling need the "
             "Monte Carlo renderer (--mode mc, chosen by itself for rough or milk glass)");
-    checkMemoryFor(args, scene, Renderer::Whitted);
+    checkMemoryFor(args, scene, Renderer::Whitted, crop);
     const InterruptScope interrupt;
     const Accel accel(scene);
     ProgressBar bar("rendering");
     RenderOptions options;
+    options.crop = crop;
     options.threads = args.threads;
     options.seed = args.seed;
     options.progress = [&bar](double f) { bar.update(f); };
     options.cancel = interrupt.flag();
     const RenderResult result = renderWhitted(scene, accel, plan, options);
     bar.finish();
+    std::ostringstream settings;  // every setting that changes the pixels
+    settings << "|whitted1|" << scene.camera.width << "x" << scene.camera.height << "|spp "
+             << scene.camera.samplesPerPixel << "|seed " << args.seed;
     ImageMetadata metadata;
-    metadata.attributes = {{"snell:integrator", "whitted"}, {"snell:scene", scene.source}};
+    metadata.attributes = {{"snell:integrator", "whitted"},
+                           {"snell:scene", scene.source},
+                           {kMetaSceneHash, sceneHash(args, settings.str())}};
+    recordCrop(crop, scene, metadata);
     if (interrupt.interrupted()) {
         if (result.tilesRendered == 0) {
             std::fprintf(stderr, "snell: %s before the first tile: nothing written\n",
@@ -265,16 +334,20 @@ int runRender(const RenderArgs& args) {
                                    std::to_string(result.tileCount) +
                                    " 16x16 tiles rendered, the others are black",
                          metadata);
+        if (!result.complete())  // snell merge refuses it
+            metadata.attributes.emplace_back(kMetaIncomplete,
+                                             std::to_string(result.tilesRendered) + " of " +
+                                                 std::to_string(result.tileCount) + " tiles");
     }
     writeRender(args.output, result.image, args.display, metadata);
 
     const RayCounts& c = result.counts;
     std::fprintf(
         stderr,
-        "wrote %s (%dx%d, %d spp): %.3f s (BVH %.3f s), rays %llu (primary %llu, shadow %llu, "
+        "wrote %s (%s, %d spp): %.3f s (BVH %.3f s), rays %llu (primary %llu, shadow %llu, "
         "reflection %llu, refraction %llu), %.2f Mrays/s, %llu total internal reflections, "
         "%llu self-hits%s\n",
-        args.output.c_str(), scene.camera.width, scene.camera.height, scene.camera.samplesPerPixel,
+        args.output.c_str(), sizeText(scene, crop).c_str(), scene.camera.samplesPerPixel,
         result.seconds, accel.stats().buildSeconds, static_cast<unsigned long long>(c.total()),
         static_cast<unsigned long long>(c.byKind[0]), static_cast<unsigned long long>(c.byKind[1]),
         static_cast<unsigned long long>(c.byKind[2]), static_cast<unsigned long long>(c.byKind[3]),
@@ -333,6 +406,12 @@ Command addRenderCommand(CLI::App& app) {
         ->check(CLI::IsMember({"mis", "light", "bsdf"}));
     sub->add_option("--sample-range", args->sampleRange,
                     "mc: render samples A..B-1 of every pixel to an .exr, for `snell merge`");
+    sub->add_option(
+        "--crop", args->crop,
+        "Render only columns X0..X1-1 and rows Y0..Y1-1 of the full image (X0:X1,Y0:Y1, "
+        "any mode), pixel for pixel as the full render; an .exr records the window "
+        "(data window in the display window) for `snell merge`, a .png holds just the "
+        "crop's pixels");
     sub->add_option("--log", args->log,
                     "mc: CSV with one row per pass (time, spp, estimated and true errors)");
     sub->add_option("--reference", args->reference,

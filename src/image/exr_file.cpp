@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 namespace snell {
@@ -26,6 +27,36 @@ char* sliceBase(float* buffer, const Imath::Box2i& window, std::size_t xStride,
         static_cast<std::intptr_t>(window.min.x * static_cast<std::intptr_t>(xStride) +
                                    window.min.y * static_cast<std::intptr_t>(yStride)));
     return reinterpret_cast<char*>(start - offset);
+}
+
+// The crop a data window inside a smaller display window stands for, in pixels from the
+// display window's corner; none when the windows agree, or when the data window reaches
+// outside the display window (overscan, read as the data window alone).
+std::optional<CropWindow> cropOf(const Imath::Box2i& data, const Imath::Box2i& display) {
+    if (data == display) return std::nullopt;
+    const std::int64_t ox = display.min.x, oy = display.min.y;
+    const std::int64_t fullWidth = std::int64_t{display.max.x} - ox + 1;
+    const std::int64_t fullHeight = std::int64_t{display.max.y} - oy + 1;
+    if (fullWidth < 1 || fullHeight < 1 || fullWidth > (1 << 20) || fullHeight > (1 << 20) ||
+        data.min.x < display.min.x || data.min.y < display.min.y || data.max.x > display.max.x ||
+        data.max.y > display.max.y)
+        return std::nullopt;
+    CropWindow crop;
+    crop.fullWidth = static_cast<int>(fullWidth);
+    crop.fullHeight = static_cast<int>(fullHeight);
+    crop.rect = {static_cast<int>(data.min.x - ox), static_cast<int>(data.max.x - ox + 1),
+                 static_cast<int>(data.min.y - oy), static_cast<int>(data.max.y - oy + 1)};
+    return crop;
+}
+
+// Every string attribute of the header, and the crop its windows stand for.
+ImageMetadata metadataOf(const Imf::Header& header) {
+    ImageMetadata metadata;
+    for (auto it = header.begin(); it != header.end(); ++it)
+        if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
+            metadata.attributes.emplace_back(it.name(), text->value());
+    metadata.crop = cropOf(header.dataWindow(), header.displayWindow());
+    return metadata;
 }
 
 }  // namespace
@@ -71,16 +102,31 @@ DecodedImage decodeExr(const std::string& path,
     file.setFrameBuffer(frame);
     file.readPixels(window.min.y, window.max.y);
 
-    for (auto it = header.begin(); it != header.end(); ++it)
-        if (const auto* text = dynamic_cast<const Imf::StringAttribute*>(&it.attribute()))
-            image.metadata.attributes.emplace_back(it.name(), text->value());
+    image.metadata = metadataOf(header);
     return image;
+}
+
+ImageMetadata decodeExrMetadata(const std::string& path) {
+    const Imf::InputFile file(path.c_str());
+    return metadataOf(file.header());
 }
 
 void writeExr(const std::string& path, int width, int height,
               const std::vector<std::string>& channelNames, const float* data,
               const ImageMetadata& metadata) {
-    Imf::Header header(width, height);
+    // A crop: its pixels as the data window, the full image as the display window.
+    Imath::Box2i dataWindow(Imath::V2i(0, 0), Imath::V2i(width - 1, height - 1));
+    Imath::Box2i displayWindow = dataWindow;
+    if (metadata.crop) {
+        const PixelRect& rect = metadata.crop->rect;
+        if (rect.width() != width || rect.height() != height)
+            throw std::runtime_error("the crop " + toString(rect) + " is not the image's size");
+        dataWindow =
+            Imath::Box2i(Imath::V2i(rect.x0, rect.y0), Imath::V2i(rect.x1 - 1, rect.y1 - 1));
+        displayWindow = Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(metadata.crop->fullWidth - 1,
+                                                                  metadata.crop->fullHeight - 1));
+    }
+    Imf::Header header(displayWindow, dataWindow);
     header.compression() = Imf::ZIP_COMPRESSION;
     for (const std::string& name : channelNames)
         header.channels().insert(name, Imf::Channel(Imf::FLOAT));
@@ -91,10 +137,10 @@ void writeExr(const std::string& path, int width, int height,
     Imf::FrameBuffer frame;
     for (std::size_t c = 0; c < channelNames.size(); ++c)
         // OpenEXR only reads through the slice; its interface has no const pointer.
-        frame.insert(
-            channelNames[c],
-            Imf::Slice(Imf::FLOAT, const_cast<char*>(reinterpret_cast<const char*>(data + c)),
-                       xStride, yStride));
+        frame.insert(channelNames[c], Imf::Slice(Imf::FLOAT,
+                                                 sliceBase(const_cast<float*>(data + c), dataWindow,
+                                                           xStride, yStride),
+                                                 xStride, yStride));
     // Through our own stream: OutputFile writes its line offset table in its destructor,
     // which swallows errors, so a full disk shows only in the stream's state afterwards.
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -103,7 +149,7 @@ void writeExr(const std::string& path, int width, int height,
         Imf::StdOFStream stream(out, path.c_str());
         Imf::OutputFile file(stream, header);
         file.setFrameBuffer(frame);
-        file.writePixels(height);
+        file.writePixels(height);  // from the data window's first row
     }
     out.close();
     if (!out) throw std::runtime_error("cannot finish writing the file (disk full?)");

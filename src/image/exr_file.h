@@ -28,6 +28,11 @@ struct ExrLayout {
 DecodedImage decodeExr(const std::string& path,
                        const std::function<void(const ExrLayout&)>& check = {});
 
+// The header's string attributes and crop, without reading the pixels. Throws std::exception
+// with OpenEXR's reason.
+ImageMetadata decodeExrMetadata(const std::string& path);
+
+// A crop (metadata.crop) is written as the data window inside the full image's display window.
 // Writes `channelNames.size()` float32 channels a pixel, zip-compressed, with `metadata` as
 // string attributes. Throws std::exception with OpenEXR's reason.
 void writeExr(const std::string& path, int width, int height,

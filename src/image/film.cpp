@@ -161,9 +161,11 @@ Film readFilm(const std::string& path, ImageMetadata* metadata) {
             fail("corrupt film: a sample count is not a whole number in [0, 2^32)");
         p.n = static_cast<std::uint32_t>(n);
     }
-    if (metadata)
+    if (metadata) {
         metadata->attributes.insert(metadata->attributes.end(), decoded.metadata.attributes.begin(),
                                     decoded.metadata.attributes.end());
+        metadata->crop = decoded.metadata.crop;
+    }
     return film;
 }
 

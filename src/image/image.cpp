@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "exr_file.h"
+#include "exr_header.h"
 #include "png_file.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
@@ -47,6 +48,17 @@ double srgbEncode(double linear) {
 double srgbDecode(double encoded) {
     if (encoded <= 0.04045) return encoded / 12.92;
     return std::pow((encoded + 0.055) / 1.055, 2.4);
+}
+
+Image cropImage(const Image& image, const PixelRect& rect) {
+    SNELL_CHECK(!rect.empty() && PixelRect::whole(image.width, image.height).contains(rect));
+    Image out(rect.width(), rect.height());
+    for (int y = rect.y0; y < rect.y1; ++y)
+        std::copy_n(
+            image.pixels.begin() + 3 * (static_cast<std::ptrdiff_t>(y) * image.width + rect.x0),
+            3 * rect.width(),
+            out.pixels.begin() + 3 * static_cast<std::ptrdiff_t>(y - rect.y0) * out.width);
+    return out;
 }
 
 void checkWritableImagePath(const std::string& path) {
@@ -172,6 +184,16 @@ void writeExrChannels(const std::string& path, int width, int height,
     });
 }
 
+ImageMetadata readExrMetadata(const std::string& path) {
+    checkExrHeader(path);  // OpenEXR allocates what a header declares: check it first
+    try {
+        return decodeExrMetadata(path);
+    } catch (const std::exception& e) {
+        throw UserError(SourceLocation{path, "", 0, 0},
+                        std::string("cannot read the image: ") + e.what());
+    }
+}
+
 Image readImage(const std::string& path, ImageMetadata* metadata) {
     const DecodedImage decoded = decodeImageFile(path);
     // R, G, B by name (EXR stores channels sorted by name), else grey from Y or the first
@@ -191,9 +213,11 @@ Image readImage(const std::string& path, ImageMetadata* metadata) {
                 decoded.displayEncoded ? static_cast<float>(srgbDecode(v)) : v;
         }
     }
-    if (metadata)
+    if (metadata) {
         metadata->attributes.insert(metadata->attributes.end(), decoded.metadata.attributes.begin(),
                                     decoded.metadata.attributes.end());
+        metadata->crop = decoded.metadata.crop;
+    }
     return image;
 }
 

@@ -122,9 +122,13 @@ ProgressiveResult renderProgressive(const Scene& scene, const Accel& accel,
     const auto start = std::chrono::steady_clock::now();
     const ProjectiveCamera camera(scene.camera);
     const PathTracer tracer(scene, accel, options.path);
-    const int width = scene.camera.width, height = scene.camera.height;
-    const std::size_t pixels = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-    const TileGrid tiles(width, height);
+    const PixelRect window =
+        options.crop.value_or(PixelRect::whole(scene.camera.width, scene.camera.height));
+    SNELL_CHECK(!window.empty() &&
+                PixelRect::whole(scene.camera.width, scene.camera.height).contains(window));
+    const int width = window.width(), height = window.height();  // of the film
+    const std::size_t pixels = window.pixelCount();
+    const TileGrid tiles(window);
     const int tileCount = tiles.count();
     SNELL_CHECK(options.maxSpp > 0);
 
@@ -173,7 +177,9 @@ ProgressiveResult renderProgressive(const Scene& scene, const Accel& accel,
             PathContext& context = tileContexts[static_cast<std::size_t>(tile.index)];
             for (int y = tile.y0; y < tile.y1; ++y) {
                 for (int x = tile.x0; x < tile.x1; ++x) {
-                    const std::size_t p = static_cast<std::size_t>(y) * width + x;
+                    // The film's pixel; the sample keys use (x, y) of the full image.
+                    const std::size_t p = static_cast<std::size_t>(y - window.y0) * width +
+                                          static_cast<std::size_t>(x - window.x0);
                     for (std::uint32_t k = 0; k < counts[p]; ++k) {
                         const Color L = renderPixelSample(tracer, camera, x, y, nextIndex[p]++,
                                                           options.seed, context);

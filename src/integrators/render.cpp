@@ -6,6 +6,7 @@
 
 #include "bench_probe.h"
 #include "snell/camera/camera.h"
+#include "snell/core/error.h"
 #include "snell/integrators/tiles.h"
 #include "snell/sampling/rng.h"
 
@@ -37,12 +38,14 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
     const WhittedIntegrator integrator(scene, accel, plan);
     const int width = scene.camera.width, height = scene.camera.height;
     const int spp = scene.camera.samplesPerPixel;
-    const TileGrid tiles(width, height);
+    const PixelRect window = options.crop.value_or(PixelRect::whole(width, height));
+    SNELL_CHECK(!window.empty() && PixelRect::whole(width, height).contains(window));
+    const TileGrid tiles(window);
     const int tileCount = tiles.count();
     const bool measured = options.recordRays || options.timeRayKinds;
 
     RenderResult result;
-    result.image = Image(width, height);
+    result.image = Image(window.width(), window.height());
     // One context per tile, summed in tile order afterwards: the totals do not depend on
     // which thread ran which tile.
     std::vector<TraceContext> tileContexts(static_cast<std::size_t>(tileCount));
@@ -81,7 +84,8 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                     sum += L;
                     ++kept;
                 }
-                result.image.set(x, y, kept > 0 ? sum / static_cast<double>(kept) : Color(0.0));
+                result.image.set(x - window.x0, y - window.y0,
+                                 kept > 0 ? sum / static_cast<double>(kept) : Color(0.0));
             }
         }
         context.bench = nullptr;

@@ -17,6 +17,10 @@ struct Viewport {
     int width = 0, height = 0;
     int firstRow = 0,
         endRow = 1 << 30;  // only rows [firstRow, endRow) are filled (a band of the image)
+    int firstColumn = 0, endColumn = 1 << 30;  // and only columns [firstColumn, endColumn)
+    // The first row drawn at all (a crop's top row): the band starting there counts the
+    // clipped and rejected triangles.
+    int topRow = 0;
     // NDC (x right, y up, [-1, 1]) to pixels (x right, y down): pixel centres at +0.5,
     // as ProjectiveCamera::ray.
     ScreenVertex map(const Vec4& clip, const double* attributes) const {
@@ -81,8 +85,9 @@ struct TransformedVertices {
 // Draws the triangles triangles[triangleAt(0)], ..., triangles[triangleAt(count - 1)], in that
 // order. Vertex i has attributes frontAttributes[i * k ...] (or backAttributes when the triangle is
 // seen from behind and backAttributes is non-null). fragment(x, y, z, attributes, triangle,
-// frontFacing) is called for every covered pixel in the viewport's band of rows. Statistics count a
-// triangle in the band holding its top row (clipped and rejected ones in the band at row 0).
+// frontFacing) is called for every covered pixel in the viewport's band of rows and its columns.
+// Statistics count a triangle in the band holding its top row (clipped and rejected ones in the
+// band at the viewport's topRow).
 template <typename TriangleAt, typename Fragment>
 void drawTriangles(const TransformedVertices& vertices, const std::vector<glm::uvec3>& triangles,
                    std::size_t count, TriangleAt&& triangleAt, const double* frontAttributes,
@@ -94,7 +99,7 @@ void drawTriangles(const TransformedVertices& vertices, const std::vector<glm::u
     auto attributesOf = [&](const double* base, unsigned vertex) {
         return base ? base + vertex * stride : kNoAttributes;
     };
-    const bool firstBand = viewport.firstRow <= 0;
+    const bool firstBand = viewport.firstRow <= viewport.topRow;
     const double bandTop = viewport.firstRow, bandBottom = viewport.endRow;
     for (std::size_t i = 0; i < count; ++i) {
         const std::size_t t = triangleAt(i);
@@ -130,11 +135,12 @@ void drawTriangles(const TransformedVertices& vertices, const std::vector<glm::u
             }
             const double* base = (!front && backAttributes) ? backAttributes : frontAttributes;
             for (int c = 0; c < 3; ++c) s[c].attributes = attributesOf(base, tri[c]);
-            stats.fragments += scanTriangle(s, k, perspective, viewport.width, viewport.height,
-                                            viewport.firstRow, viewport.endRow, scratch.scan,
-                                            [&](int x, int y, double z, const double* a) {
-                                                fragment(x, y, z, a, triangle, front);
-                                            });
+            stats.fragments +=
+                scanTriangle(s, k, perspective, viewport.width, viewport.height, viewport.firstRow,
+                             viewport.endRow, viewport.firstColumn, viewport.endColumn,
+                             scratch.scan, [&](int x, int y, double z, const double* a) {
+                                 fragment(x, y, z, a, triangle, front);
+                             });
             continue;
         }
         if (firstBand) ++stats.trianglesIn;
@@ -165,11 +171,12 @@ void drawTriangles(const TransformedVertices& vertices, const std::vector<glm::u
             const ScreenVertex s[3] = {
                 anchor, viewport.map(polygon.position(v), polygon.attributes(v)),
                 viewport.map(polygon.position(v + 1), polygon.attributes(v + 1))};
-            stats.fragments += scanTriangle(s, k, perspective, viewport.width, viewport.height,
-                                            viewport.firstRow, viewport.endRow, scratch.scan,
-                                            [&](int x, int y, double z, const double* a) {
-                                                fragment(x, y, z, a, triangle, front);
-                                            });
+            stats.fragments +=
+                scanTriangle(s, k, perspective, viewport.width, viewport.height, viewport.firstRow,
+                             viewport.endRow, viewport.firstColumn, viewport.endColumn,
+                             scratch.scan, [&](int x, int y, double z, const double* a) {
+                                 fragment(x, y, z, a, triangle, front);
+                             });
         }
     }
 }

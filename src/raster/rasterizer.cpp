@@ -371,7 +371,7 @@ void smoothFaces(const RasterMesh& mesh, MeshSetup& setup) {
 // Binning, in triangle order. Triangles entirely outside the frustum and back faces of
 // one-sided meshes are dropped here, once, rather than in every band; the counts are made
 // here too, so they do not depend on the number of bands.
-void binTriangles(const RasterMesh& mesh, int bandCount, int bandHeight, int height,
+void binTriangles(const RasterMesh& mesh, int bandCount, int bandHeight, const PixelRect& window,
                   MeshSetup& setup, RasterStats& stats) {
     setup.bins.assign(static_cast<std::size_t>(bandCount), {});
     const auto& codes = setup.vertices.outcodes;
@@ -393,11 +393,18 @@ void binTriangles(const RasterMesh& mesh, int bandCount, int bandHeight, int hei
             }
             const double yMin = std::min({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
             const double yMax = std::max({sv[tri.x].y, sv[tri.y].y, sv[tri.z].y});
-            const int rowBegin = std::max(0, static_cast<int>(std::ceil(yMin - 0.5)));
-            const int rowEnd = std::min(height, static_cast<int>(std::ceil(yMax - 0.5)));
-            if (rowBegin >= rowEnd) continue;  // between two rows of pixel centres
-            firstBand = rowBegin / bandHeight;
-            lastBand = (rowEnd - 1) / bandHeight;
+            const int rowBegin = std::max(window.y0, static_cast<int>(std::ceil(yMin - 0.5)));
+            const int rowEnd = std::min(window.y1, static_cast<int>(std::ceil(yMax - 0.5)));
+            // Between two rows of pixel centres, or outside the crop's rows.
+            if (rowBegin >= rowEnd) continue;
+            // The same for columns: a triangle beside the crop covers none of its pixels (with
+            // a pixel's margin: a span's ends are edge crossings, which may round past the
+            // vertices' x by an ulp).
+            const double xMin = std::min({sv[tri.x].x, sv[tri.y].x, sv[tri.z].x});
+            const double xMax = std::max({sv[tri.x].x, sv[tri.y].x, sv[tri.z].x});
+            if (xMax + 1.0 < window.x0 || xMin - 1.0 > window.x1) continue;
+            firstBand = (rowBegin - window.y0) / bandHeight;
+            lastBand = (rowEnd - 1 - window.y0) / bandHeight;
         }
         for (int b = firstBand; b <= lastBand; ++b)
             setup.bins[static_cast<std::size_t>(b)].push_back(static_cast<std::uint32_t>(t));
@@ -493,6 +500,9 @@ RasterResult renderRaster(const Scene& scene, const RasterOptions& options) {
 RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& meshes,
                           const RasterOptions& options) {
     const int width = scene.camera.width, height = scene.camera.height;
+    const PixelRect window = options.crop.value_or(PixelRect::whole(width, height));
+    SNELL_CHECK(!window.empty() && PixelRect::whole(width, height).contains(window));
+    const int imageWidth = window.width();  // of result.image and the per-pixel buffers
     const ProjectiveCamera camera(scene.camera);
     tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
     RasterResult result;
@@ -516,9 +526,10 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     const Shading shading = options.shading;
     const int k = attributeCount(shading, lightCount);
 
-    // Bands of rows drawn in parallel; each triangle is binned into the bands it spans.
-    const int bandCount = std::max(1, std::min(height / 8, 8 * arena.max_concurrency()));
-    const int bandHeight = (height + bandCount - 1) / bandCount;
+    // Bands of the window's rows drawn in parallel; each triangle is binned into the bands it
+    // spans.
+    const int bandCount = std::max(1, std::min(window.height() / 8, 8 * arena.max_concurrency()));
+    const int bandHeight = (window.height() + bandCount - 1) / bandCount;
 
     std::vector<MeshSetup> setups(meshes.size());
     for (std::size_t m = 0; m < meshes.size(); ++m) {
@@ -531,12 +542,17 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         vertexAttributes(frame, mesh, shading, arena, setup);
         if (shading == Shading::Flat) faceColors(frame, mesh, arena, setup);
         if (shading == Shading::Phong) smoothFaces(mesh, setup);
-        binTriangles(mesh, bandCount, bandHeight, height, setup, stats);
+        binTriangles(mesh, bandCount, bandHeight, window, setup, stats);
     }
 
     // Fill and shade, band by band.
-    result.image = Image(width, height);
-    const std::size_t pixelCount = static_cast<std::size_t>(width) * height;
+    result.image = Image(window.width(), window.height());
+    const std::size_t pixelCount = window.pixelCount();
+    // The buffers' index of pixel (x, y) of the full image.
+    auto pixelIndex = [&](int x, int y) {
+        return static_cast<std::size_t>(y - window.y0) * static_cast<std::size_t>(imageWidth) +
+               static_cast<std::size_t>(x - window.x0);
+    };
     std::vector<double> depth(pixelCount, std::numeric_limits<double>::infinity());
     if (options.recordCoverage) {
         result.fragmentCount.assign(pixelCount, 0);
@@ -554,21 +570,24 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     std::vector<std::vector<CoverageFragment>> coverage(decals ? pixelCount : 0);
     std::vector<Color> opaqueColors(decals ? pixelCount : 0);
     // Pixels no triangle covers show what escapes there: the background or the environment.
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
+    for (int y = window.y0; y < window.y1; ++y)
+        for (int x = window.x0; x < window.x1; ++x) {
             const Color escaped =
                 scene.environment ? escapedRadiance(scene, camera.ray(x + 0.5, y + 0.5).direction,
                                                     pixelCorners(camera, x, y))
                                   : scene.background;
-            result.image.set(x, y, escaped);
-            if (decals) opaqueColors[static_cast<std::size_t>(y) * width + x] = escaped;
+            result.image.set(x - window.x0, y - window.y0, escaped);
+            if (decals) opaqueColors[pixelIndex(x, y)] = escaped;
         }
     std::vector<PipelineStats> bandStats(static_cast<std::size_t>(bandCount));
 
     auto drawBand = [&](int band) {
         Viewport viewport = screen;
-        viewport.firstRow = band * bandHeight;
-        viewport.endRow = std::min(height, viewport.firstRow + bandHeight);
+        viewport.topRow = window.y0;
+        viewport.firstRow = window.y0 + band * bandHeight;
+        viewport.endRow = std::min(window.y1, viewport.firstRow + bandHeight);
+        viewport.firstColumn = window.x0;
+        viewport.endColumn = window.x1;
         if (viewport.firstRow >= viewport.endRow) return;
         PipelineScratch scratch(k);
         PipelineStats& bandStat = bandStats[static_cast<std::size_t>(band)];
@@ -615,14 +634,15 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                 result.triangleIds[pixel] = triangle;
             };
             auto fragment = [&](int x, int y, double z, const double* a, int triangle, bool front) {
-                const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+                const std::size_t pixel = pixelIndex(x, y);
                 if (options.recordCoverage) ++result.fragmentCount[pixel];
                 if (!decals) {
                     if (!(z < depth[pixel]))
                         return;  // z-buffer: nearest wins, ties keep the first drawn
                     depth[pixel] = z;
                     recordWinner(pixel, triangle);
-                    result.image.set(x, y, shadeFragment(x, y, z, a, triangle, front));
+                    result.image.set(x - window.x0, y - window.y0,
+                                     shadeFragment(x, y, z, a, triangle, front));
                     return;
                 }
                 // Decals: the priority-aware depth test, and coverage (decal_depth.h).
@@ -642,7 +662,7 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                 winners[pixel] = sample;
                 opaqueColors[pixel] = L;
                 recordWinner(pixel, triangle);
-                result.image.set(x, y, L);
+                result.image.set(x - window.x0, y - window.y0, L);
             };
             drawTriangles(
                 setup.vertices, mesh.triangles, bin.size(), [&](std::size_t i) { return bin[i]; },
@@ -653,8 +673,8 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     arena.execute([&] { tbb::parallel_for(0, bandCount, [&](int band) { drawBand(band); }); });
     for (std::size_t pixel = 0; pixel < coverage.size(); ++pixel) {
         if (coverage[pixel].empty()) continue;
-        const int x = static_cast<int>(pixel % static_cast<std::size_t>(width));
-        const int y = static_cast<int>(pixel / static_cast<std::size_t>(width));
+        const int x = static_cast<int>(pixel % static_cast<std::size_t>(imageWidth));
+        const int y = static_cast<int>(pixel / static_cast<std::size_t>(imageWidth));
         result.image.set(x, y,
                          compositeCoverage(coverage[pixel], winners[pixel], opaqueColors[pixel]));
     }

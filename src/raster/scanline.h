@@ -44,12 +44,14 @@ struct ScanlineScratch {
 };
 
 // Fills the triangle, calling fragment(x, y, z, attributes) for every covered pixel
-// inside [0, width) x [firstRow, endRow) (attributes already divided by 1/w in perspective
-// mode). Returns the number of fragments. Degenerate (zero-area) triangles cover nothing.
+// inside [firstColumn, endColumn) x [firstRow, endRow) of the width x height screen
+// (attributes already divided by 1/w in perspective mode). Returns the number of fragments.
+// Degenerate (zero-area) triangles cover nothing. The window only skips pixels: a pixel's
+// values do not depend on it (a crop's pixels are the full render's).
 template <typename Fragment>
 long long scanTriangle(const ScreenVertex (&input)[3], int k, bool perspective, int width,
-                       int height, int firstRow, int endRow, ScanlineScratch& scratch,
-                       Fragment&& fragment) {
+                       int height, int firstRow, int endRow, int firstColumn, int endColumn,
+                       ScanlineScratch& scratch, Fragment&& fragment) {
     // Canonical vertex order: by y, then by x, so every edge runs top to bottom.
     const ScreenVertex* v[3] = {&input[0], &input[1], &input[2]};
     auto above = [](const ScreenVertex* a, const ScreenVertex* b) {
@@ -100,8 +102,8 @@ long long scanTriangle(const ScreenVertex (&input)[3], int k, bool perspective, 
             ys < y1 ? crossEdge(0, 1, ys, shortValues) : crossEdge(1, 2, ys, shortValues);
         const double xa = shortEdgesLeft ? xShort : xLong;
         const double xb = shortEdgesLeft ? xLong : xShort;
-        const int colBegin = std::max(0, static_cast<int>(std::ceil(xa - 0.5)));
-        const int colEnd = std::min(width, static_cast<int>(std::ceil(xb - 0.5)));
+        const int colBegin = std::max({0, firstColumn, static_cast<int>(std::ceil(xa - 0.5))});
+        const int colEnd = std::min({width, endColumn, static_cast<int>(std::ceil(xb - 0.5))});
         if (colBegin >= colEnd) continue;
         const double span = xb - xa;
         for (int col = colBegin; col < colEnd; ++col) {

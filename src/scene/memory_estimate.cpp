@@ -88,8 +88,10 @@ MemoryEstimate estimateMemory(const Scene& scene, const RenderShape& shape) {
     auto add = [&](std::string what, std::uint64_t bytes, bool held = false) {
         if (bytes > 0) estimate.items.push_back({std::move(what), bytes, held});
     };
-    const std::uint64_t pixels = static_cast<std::uint64_t>(scene.camera.width) *
-                                 static_cast<std::uint64_t>(scene.camera.height);
+    const std::uint64_t pixels = shape.pixels > 0
+                                     ? shape.pixels
+                                     : static_cast<std::uint64_t>(scene.camera.width) *
+                                           static_cast<std::uint64_t>(scene.camera.height);
 
     // Film and output.
     switch (shape.renderer) {

@@ -5,7 +5,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "snell/core/math.h"
+#include "snell/image/crop.h"
 #include "snell/image/tone_map.h"
 
 namespace snell {
@@ -30,9 +33,17 @@ struct Image {
     }
 };
 
-// Extra string attributes stored in the file's metadata (EXR header, PNG text).
+// The pixels of `rect` (inside the image; checked).
+Image cropImage(const Image& image, const PixelRect& rect);
+
+// Extra string attributes stored in the file's metadata (EXR header, PNG text), and where
+// the image lies in the full image when it is a crop.
 struct ImageMetadata {
     std::vector<std::pair<std::string, std::string>> attributes;
+    // EXR: written as the data window inside the display window, read back from them (set
+    // when the data window is not the display window). PNG: not stored; a crop's PNG holds
+    // just its pixels.
+    std::optional<CropWindow> crop = std::nullopt;
 };
 
 // The format follows the extension (.png or .exr, case-insensitive); anything else, an
@@ -67,6 +78,10 @@ void writeExrChannels(const std::string& path, int width, int height,
 // Reads any image file (image/image_file.h) as linear float RGB: R, G, B by name, else grey;
 // integer formats (PNG, JPEG) are decoded from sRGB.
 Image readImage(const std::string& path, ImageMetadata* metadata = nullptr);
+
+// The metadata of the EXR file at `path` (its string attributes and crop window), without
+// decoding its pixels; a UserError naming the file when it is not a readable EXR.
+ImageMetadata readExrMetadata(const std::string& path);
 
 // Checks, before a long render, that `path` has a known extension and its folder is writable.
 void checkWritableImagePath(const std::string& path);

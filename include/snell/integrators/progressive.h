@@ -41,8 +41,12 @@ struct ProgressiveOptions {
     bool adaptive = false;
     int adaptiveWarmupSpp = 16;        // uniform samples per pixel before adapting
     int maxPassSpp = 32;               // largest pass, samples per pixel (passes double up to it)
-    const Image* reference = nullptr;  // adds true errors to every pass report
+    const Image* reference = nullptr;  // adds true errors to every pass report (the film's size)
     const std::atomic<bool>* cancel = nullptr;  // checked between passes
+    // Only these pixels of the full image (image/crop.h; inside it, checked); none: all. The
+    // film is then the crop's size; with uniform sampling each pixel holds the samples, with the
+    // same keys, of the full render. (Adaptive sampling allocates from the crop's own variance.)
+    std::optional<PixelRect> crop;
     PathOptions path;
 };
 
@@ -58,7 +62,7 @@ enum class StopReason { SampleCount, TimeLimit, TargetError, Cancelled };
 const char* toString(StopReason reason);
 
 struct ProgressiveResult {
-    Film film;
+    Film film;  // the full image's, or the crop's
     std::vector<PassReport> passes;
     double seconds = 0.0;
     StopReason stopReason = StopReason::SampleCount;
@@ -95,6 +99,7 @@ std::string passLogRow(const PassReport& report);
 struct SampleRange {
     std::uint64_t begin = 0;
     std::uint64_t end = 0;
+    bool operator==(const SampleRange&) const = default;
 };
 // UserError unless `text` is "A:B" with whole numbers 0 <= A < B.
 SampleRange parseSampleRange(const std::string& text);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "snell/image/image.h"
@@ -22,10 +23,13 @@ struct RenderOptions {
     // Checked before each tile: once set, tiles not yet started are skipped and stay black
     // (RenderResult::tilesRendered says how many were drawn). The tiles in flight finish.
     const std::atomic<bool>* cancel = nullptr;
+    // Only these pixels of the full image (image/crop.h; inside it, checked); none: all.
+    // RenderResult::image is then the crop's size, its pixels bitwise those of the full render.
+    std::optional<PixelRect> crop;
 };
 
 struct RenderResult {
-    Image image;
+    Image image;  // the full image, or the crop
     RayCounts counts;
     double seconds = 0.0;
     std::uint64_t nonFiniteSamples = 0;  // NaN/Inf samples dropped before the film
@@ -34,7 +38,7 @@ struct RenderResult {
     std::vector<RecordedRay> rays;  // when RenderOptions::recordRays, in tile order
     std::array<std::uint64_t, kRayKinds> ticksByKind{};  // when RenderOptions::timeRayKinds
     int tilesRendered = 0;  // of tileCount; fewer when RenderOptions::cancel stopped the render
-    int tileCount = 0;      // 16x16-pixel tiles (integrators/tiles.h)
+    int tileCount = 0;      // 16x16-pixel tiles (integrators/tiles.h), cut to the crop
     bool complete() const { return tilesRendered == tileCount; }
 };
 

@@ -13,9 +13,10 @@
 // calls. What it draws differently is rendererLimitations(scene, Renderer::Raster).
 //
 // Parallel over bands of rows with TBB; each band draws every triangle in scene order
-// into its own rows, so the image does not depend on the thread count.
+// into its own rows, so the image does not depend on the thread count (nor on a crop).
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,10 @@ struct RasterOptions {
     double zFar = 0.0;            // camera far plane, metres; 0: from the scene bounds
     int threads = 0;              // 0: all hardware threads
     bool recordCoverage = false;  // fill RasterResult::fragmentCount, objectIds, triangleIds
+    // Only these pixels of the full image (image/crop.h; inside it, checked); none: all. The
+    // projection, shadow maps and fill rule stay the full image's and triangles reach each
+    // pixel in the same order, so the crop's pixels are bitwise those of the full render.
+    std::optional<PixelRect> crop;
 };
 
 struct RasterStats {
@@ -61,9 +66,9 @@ struct RasterStats {
 };
 
 struct RasterResult {
-    Image image;
+    Image image;  // the full image, or the crop
     RasterStats stats;
-    // With RasterOptions::recordCoverage, per pixel (row-major): fragments generated
+    // With RasterOptions::recordCoverage, per pixel of the image (row-major): fragments generated
     // there, and the object and triangle that won the depth test (-1: background).
     std::vector<std::uint32_t> fragmentCount;
     std::vector<int> objectIds, triangleIds;

@@ -36,8 +36,9 @@ struct MemoryEstimate {
 // What a render writes and keeps, beyond the scene (the CLI's choices).
 struct RenderShape {
     Renderer renderer = Renderer::Whitted;
-    bool exrOutput = false;  // Monte Carlo: an .exr holds the statistics channels (writeFilm)
-    bool reference = false;  // Monte Carlo: --reference image in memory
+    std::uint64_t pixels = 0;  // pixels rendered and written: a --crop's; 0: the whole image
+    bool exrOutput = false;    // Monte Carlo: an .exr holds the statistics channels (writeFilm)
+    bool reference = false;    // Monte Carlo: --reference image in memory
     TessellationOptions tessellation;  // raster: spheres' tessellation
     int shadowMapSize = 2048;          // raster: texels a side of a spot/distant map
     bool shadows = true;               // raster

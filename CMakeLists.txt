@@ -109,7 +109,7 @@ set(SNELL_VALIDATE_TESTS RefractionValidation.* Plate*)
 # started a single-node cluster.
 set(SNELL_SLURM_TESTS SlurmFarm.*)
 set(SNELL_CLI_TESTS
-    CliTest.* MergeCli.* ProgressiveCli.* FiguresCli.* GltfLoader.CliRendersAGltfFileAndPrintsWarnings
+    CliTest.* MergeCli.* CropCli.* ProgressiveCli.* FiguresCli.* GltfLoader.CliRendersAGltfFileAndPrintsWarnings
     ImageFile.SnellLoadsOpenImageIoOnlyForTheFormatsThatNeedIt
     GltfScene.ListCamerasAndChooseOneOnTheCommandLine
     Signals/InterruptCli.* FaultCli.* HonestOutputCli.* FarmCli.*)

@@ -1,8 +1,10 @@
-// snell bench [SCENE]: the same rays through the full pipeline and through raw Embree.
+// snell bench [SCENE]: the same rays through the full pipeline and through raw Embree, timed
+// alternately; the ratio is of CPU time (docs/performance.md, "Whitted against raw Embree").
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <sys/resource.h>
+#include <time.h>
 
 #include <chrono>
 #include <cstdio>
@@ -21,23 +23,49 @@ struct BenchArgs {
     int width = 1920, height = 1080, spp = 1, threads = 0, repeats = 3;
 };
 
-double seconds(std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+// Elapsed time and the CPU time of the whole process (every thread, user and system) of
+// one measured run. On a shared machine the elapsed time of a parallel run depends on what
+// else runs; the CPU time of the work does much less, so the ratio is taken from it.
+struct RunTime {
+    double wall = 0.0, cpu = 0.0;
+};
+
+double processCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// Raw Embree over `rays`, parallel in chunks as the renderer is parallel in tiles.
-double timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::task_arena& arena) {
+template <typename Run>
+RunTime measure(Run&& run) {
+    const double cpuStart = processCpuSeconds();
     const auto start = std::chrono::steady_clock::now();
+    run();
+    RunTime t;
+    t.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    t.cpu = processCpuSeconds() - cpuStart;
+    return t;
+}
+
+RunTime best(const RunTime& a, const RunTime& b) {
+    return {std::min(a.wall, b.wall), std::min(a.cpu, b.cpu)};
+}
+
+constexpr RunTime kNoRun{1e300, 1e300};
+
+// Raw Embree over `rays`, parallel in chunks as the renderer is parallel in tiles.
+RunTime timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::task_arena& arena) {
     constexpr std::size_t kChunk = 4096;
-    arena.execute([&] {
-        tbb::parallel_for(
-            std::size_t{0}, (rays.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
-                const std::size_t first = chunk * kChunk;
-                accel.traceRaw(
-                    std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)));
-            });
+    return measure([&] {
+        arena.execute([&] {
+            tbb::parallel_for(
+                std::size_t{0}, (rays.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
+                    const std::size_t first = chunk * kChunk;
+                    accel.traceRaw(
+                        std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)));
+                });
+        });
     });
-    return seconds(start);
 }
 
 int runBench(const BenchArgs& args) {
@@ -55,35 +83,45 @@ int runBench(const BenchArgs& args) {
 
     RenderOptions options;
     options.threads = args.threads;
-    // The full pipeline, best of `repeats` (the first run also warms the caches).
-    double pipelineSeconds = 1e300;
-    RenderResult pipeline;
-    for (int i = 0; i < args.repeats; ++i) {
-        pipeline = renderWhitted(scene, accel, plan, options);
-        pipelineSeconds = std::min(pipelineSeconds, pipeline.seconds);
-    }
-    // Once timed by ray kind, and once recording the rays for the raw replay (apart,
-    // so the recording's memory traffic does not count against the pipeline).
+    // Once timed by ray kind (this run also warms the caches), and once recording the rays
+    // for the raw replay: apart from the measured runs, so neither the timers nor the
+    // recording's memory traffic count against the pipeline.
     options.timeRayKinds = true;
     const RenderResult timed = renderWhitted(scene, accel, plan, options);
     options.timeRayKinds = false;
     options.recordRays = true;
-    const std::vector<RecordedRay> all = renderWhitted(scene, accel, plan, options).rays;
+    std::vector<RecordedRay> all = renderWhitted(scene, accel, plan, options).rays;
+    options.recordRays = false;
+    // The full pipeline and raw Embree over the same rays, alternately, best of `repeats`
+    // each: a change in the machine's load between them falls on both.
+    RunTime pipelineTime = kNoRun, rawTime = kNoRun;
+    RenderResult pipeline;
+    for (int i = 0; i < args.repeats; ++i) {
+        pipelineTime = best(
+            pipelineTime, measure([&] { pipeline = renderWhitted(scene, accel, plan, options); }));
+        rawTime = best(rawTime, timeRaw(accel, all, arena));
+    }
+    // Each kind alone (the recording freed first: only one copy of the rays at a time).
     std::vector<std::vector<RecordedRay>> byKind(kRayKinds);
+    for (int k = 0; k < kRayKinds; ++k)
+        byKind[static_cast<std::size_t>(k)].reserve(
+            timed.counts.byKind[static_cast<std::size_t>(k)]);
     for (const RecordedRay& r : all) byKind[static_cast<std::size_t>(r.tag)].push_back(r);
-    auto bestRaw = [&](const std::vector<RecordedRay>& rays) {
-        double best = 1e300;
-        for (int i = 0; i < args.repeats; ++i) best = std::min(best, timeRaw(accel, rays, arena));
-        return best;
-    };
-    const double rawSeconds = bestRaw(all);
+    std::vector<RecordedRay>().swap(all);
 
     std::uint64_t totalTicks = 0;
     for (auto t : timed.ticksByKind) totalTicks += t;
     const std::uint64_t total = pipeline.counts.total();
     // Per kind, the pipeline rate charges each kind its measured share of the best run
     // (query plus shading, nested rays excluded); raw replays that kind's rays alone.
-    std::printf("%-12s %12s %16s %16s\n", "ray kind", "rays", "pipeline Mrays/s", "raw Mrays/s");
+    // Mrays/s divides by elapsed time (all threads together), Mrays/cpu-s by CPU time.
+    std::printf("%-12s %10s %12s %12s %12s %12s\n", "", "", "pipeline", "raw", "pipeline", "raw");
+    std::printf("%-12s %10s %12s %12s %12s %12s\n", "ray kind", "rays", "Mrays/s", "Mrays/s",
+                "Mrays/cpu-s", "Mrays/cpu-s");
+    auto row = [](const char* name, double n, const RunTime& pipe, const RunTime& raw) {
+        std::printf("%-12s %10.0f %12.2f %12.2f %12.2f %12.2f\n", name, n, n / pipe.wall * 1e-6,
+                    n / raw.wall * 1e-6, n / pipe.cpu * 1e-6, n / raw.cpu * 1e-6);
+    };
     for (int k = 0; k < kRayKinds; ++k) {
         const std::uint64_t n = timed.counts.byKind[static_cast<std::size_t>(k)];
         if (n == 0) continue;
@@ -91,14 +129,15 @@ int runBench(const BenchArgs& args) {
             totalTicks
                 ? static_cast<double>(timed.ticksByKind[static_cast<std::size_t>(k)]) / totalTicks
                 : 0.0;
-        const double pipelineRate = n / (pipelineSeconds * share) * 1e-6;
-        const double rawRate = n / bestRaw(byKind[static_cast<std::size_t>(k)]) * 1e-6;
-        std::printf("%-12s %12llu %16.2f %16.2f\n", kRayKindNames[k],
-                    static_cast<unsigned long long>(n), pipelineRate, rawRate);
+        RunTime rawKind = kNoRun;
+        for (int i = 0; i < args.repeats; ++i)
+            rawKind = best(rawKind, timeRaw(accel, byKind[static_cast<std::size_t>(k)], arena));
+        row(kRayKindNames[k], static_cast<double>(n),
+            {pipelineTime.wall * share, pipelineTime.cpu * share}, rawKind);
     }
-    std::printf("%-12s %12llu %16.2f %16.2f\n", "all", static_cast<unsigned long long>(total),
-                total / pipelineSeconds * 1e-6, all.size() / rawSeconds * 1e-6);
-    std::printf("pipeline %.3f s, raw Embree %.3f s\n", pipelineSeconds, rawSeconds);
+    row("all", static_cast<double>(total), pipelineTime, rawTime);
+    std::printf("pipeline %.3f s (%.3f cpu-s), raw Embree %.3f s (%.3f cpu-s)\n", pipelineTime.wall,
+                pipelineTime.cpu, rawTime.wall, rawTime.cpu);
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const double peakBytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
@@ -108,7 +147,8 @@ int runBench(const BenchArgs& args) {
     std::printf("peak memory %.1f MB, recorded rays included", peakBytes * 1e-6);
     if (primitives >= 1000) std::printf(" (%.0f bytes per primitive)", peakBytes / primitives);
     std::printf("; Embree geometry buffers %.1f MB\n", accel.stats().geometryBytes * 1e-6);
-    std::printf("pipeline/raw ratio: %.3f\n", rawSeconds / pipelineSeconds);
+    std::printf("elapsed-time ratio: %.3f\n", rawTime.wall / pipelineTime.wall);
+    std::printf("pipeline/raw ratio: %.3f\n", rawTime.cpu / pipelineTime.cpu);
     return 0;
 }
 

@@ -62,13 +62,14 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
             if (options.recordRays) tileProbes[t].recorded = &tileRays[t];
             context.bench = &tileProbes[t];
         }
+        // The pixel's corner rays, when a texture filter reads the footprint; made once per
+        // tile otherwise (clearing the 200 bytes for every pixel showed in the profile).
+        PixelCorners corners;
         for (int y = tile.y0; y < tile.y1; ++y) {
             for (int x = tile.x0; x < tile.x1; ++x) {
                 Color sum(0.0);
                 int kept = 0;
-                // The pixel's corner rays, when a texture filter reads the footprint.
-                const PixelCorners corners =
-                    plan.footprints ? pixelCorners(camera, x, y) : PixelCorners{};
+                if (plan.footprints) corners = pixelCorners(camera, x, y);
                 for (int s = 0; s < spp; ++s) {
                     const Vec2 film = pixelSamplePosition(x, y, s, spp, options.seed, width);
                     const CameraRay ray = camera.ray(film.x, film.y);

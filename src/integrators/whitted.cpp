@@ -113,8 +113,11 @@ MediumStack WhittedIntegrator::mediaAt(const Vec3& p) const {
 
 Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, TraceContext& context,
                                   const PixelCorners& corners) const {
-    return radiance(origin, dir, origin == scene_.camera.position ? cameraMedia_ : mediaAt(origin),
-                    context, corners);
+    // Bound by reference: a conditional of the cached stack and mediaAt()'s value would copy
+    // the stack for every camera ray.
+    if (origin == scene_.camera.position)
+        return radiance(origin, dir, cameraMedia_, context, corners);
+    return radiance(origin, dir, mediaAt(origin), context, corners);
 }
 
 Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, const MediumStack& media,

@@ -62,11 +62,8 @@ Frame pbrFrame(const ShadingPoint& point, const Vec3& wo) {
     return Frame::fromNormal(glm::dot(n, wo) > 0.0 ? n : point.sideNormal());
 }
 
-Color mirrorReflectance(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo) {
-    if (const auto* phong = std::get_if<PhongBsdf>(&bsdf)) return phong->kr;
-    if (const auto* pbr = std::get_if<PbrBsdf>(&bsdf))
-        return pbrMirrorReflectance(pbr->lobes, pbrFrame(point, wo).toLocal(wo));
-    return Color(0.0);
+Color pbrBsdfMirrorReflectance(const PbrBsdf& bsdf, const ShadingPoint& point, const Vec3& wo) {
+    return pbrMirrorReflectance(bsdf.lobes, pbrFrame(point, wo).toLocal(wo));
 }
 
 Color textureColor(const Material& material, ColorSlot slot, const ShadingPoint& point,

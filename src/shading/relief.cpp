@@ -85,9 +85,8 @@ Vec2 heightDerivatives(const TextureSpec& texture, const ShadingPoint& point) {
             (height(dv) - height(-dv)) / (2.0 * step.y)};
 }
 
-void applyRelief(const Relief& relief, const std::vector<TextureSpec>& textures,
-                 ShadingPoint& point) {
-    if (relief.method == ReliefMethod::None || relief.strength == 0.0) return;
+void applyReliefAt(const Relief& relief, const std::vector<TextureSpec>& textures,
+                   ShadingPoint& point) {
     SNELL_CHECK(point.hasSurfaceFrame && relief.texture >= 0);
     const TextureSpec& texture = textures[static_cast<std::size_t>(relief.texture)];
     const Vec3 n = point.ns;

@@ -159,7 +159,14 @@ Frame pbrFrame(const ShadingPoint& point, const Vec3& wo);
 // The reflectance of the ideal mirror lobe toward mirrorDirection(point, wo): the local
 // model's kr, or the Fresnel reflectance F(wo.n) of a smooth pbr surface; 0 for the others
 // (glass reflects through splitDielectric).
-Color mirrorReflectance(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo);
+Color pbrBsdfMirrorReflectance(const PbrBsdf& bsdf, const ShadingPoint& point, const Vec3& wo);
+// Inline for the local model (every Whitted hit asks); pbr out of line.
+inline Color mirrorReflectance(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo) {
+    if (const auto* phong = std::get_if<PhongBsdf>(&bsdf)) return phong->kr;
+    if (const auto* pbr = std::get_if<PbrBsdf>(&bsdf))
+        return pbrBsdfMirrorReflectance(*pbr, point, wo);
+    return Color(0.0);
+}
 
 // The lobes of the rough and diffuse transmitters and of pbr (out of line; evalBsdf calls it).
 Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,

@@ -51,10 +51,10 @@ inline std::optional<ShadowSide> shadowSide(const ShadingPoint& point, const Bsd
 }
 
 // The contribution of one light sample (any light: delta, area, environment) before
-// visibility. Inline: it runs for every light at every shaded point.
-inline std::optional<LightContribution> lightContribution(const LightSample& sample,
-                                                          const ShadingPoint& point,
-                                                          const Bsdf& bsdf, const Vec3& wo) {
+// visibility. Always inline: it runs for every light at every shaded point, and as a call
+// its optional result and the sample travel through memory (callgrind, docs/performance.md).
+[[gnu::always_inline]] inline std::optional<LightContribution> lightContribution(
+    const LightSample& sample, const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo) {
     const Vec3& wi = sample.wi;
     const auto side = shadowSide(point, bsdf, wi);
     if (!side) return std::nullopt;
@@ -68,9 +68,9 @@ inline std::optional<LightContribution> lightContribution(const LightSample& sam
     return c;
 }
 
-inline std::optional<LightContribution> unshadowedLight(const Light& light,
-                                                        const ShadingPoint& point, const Bsdf& bsdf,
-                                                        const Vec3& wo, const Vec2& u = Vec2(0.5)) {
+[[gnu::always_inline]] inline std::optional<LightContribution> unshadowedLight(
+    const Light& light, const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
+    const Vec2& u = Vec2(0.5)) {
     const auto sample = sampleLi(light, point.p, u);
     if (!sample) return std::nullopt;
     return lightContribution(*sample, point, bsdf, wo);

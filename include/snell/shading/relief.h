@@ -56,8 +56,14 @@ Vec2 heightDerivatives(const TextureSpec& texture, const ShadingPoint& point);
 // Bends point.ns by the relief; nothing for ReliefMethod::None or strength 0 (the image is
 // then bitwise the unbent one). Needs point.hasSurfaceFrame, and decoded texels for emboss.
 // A normal bent below the geometric surface is lifted to just above it (ns stays on ng's side).
-void applyRelief(const Relief& relief, const std::vector<TextureSpec>& textures,
-                 ShadingPoint& point);
+void applyReliefAt(const Relief& relief, const std::vector<TextureSpec>& textures,
+                   ShadingPoint& point);
+// Inline: every hit asks, and most materials have no relief.
+inline void applyRelief(const Relief& relief, const std::vector<TextureSpec>& textures,
+                        ShadingPoint& point) {
+    if (relief.method == ReliefMethod::None || relief.strength == 0.0) return;
+    applyReliefAt(relief, textures, point);
+}
 
 // Chiang, Li and Burley, "Taming the Shadow Terminator" (SIGGRAPH 2019 Talks): the bent
 // normal ns lets light reach points the unbent surface (nsBase) faces away from, which shows

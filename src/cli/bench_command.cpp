@@ -101,7 +101,7 @@ int runBench(const BenchArgs& args) {
             pipelineTime, measure([&] { pipeline = renderWhitted(scene, accel, plan, options); }));
         rawTime = best(rawTime, timeRaw(accel, all, arena));
     }
-    // Each kind alone (the recording freed first: only one copy of the rays at a time).
+    // Each kind alone: copied out of the recording, which is freed then (the peak is two copies).
     std::vector<std::vector<RecordedRay>> byKind(kRayKinds);
     for (int k = 0; k < kRayKinds; ++k)
         byKind[static_cast<std::size_t>(k)].reserve(

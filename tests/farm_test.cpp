@@ -229,9 +229,9 @@ TEST_F(FarmCli, DryRunPrintsBothScriptsAndWritesNothing) {
         EXPECT_NE(run.output.find(needle), std::string::npos) << needle << "\n" << run.output;
     EXPECT_FALSE(fs::exists(dir_ + "/out.farm"));
     EXPECT_FALSE(fs::exists(dir_ + "/sbatch.calls"));
-    // 24 x 16 pixels x (150 + 3 further parts x 56) bytes = 122 112 bytes (the merge model of
-    // docs/scale-out.md, fitted to the 4K measurement).
-    EXPECT_NE(run.output.find("# merge: estimated peak memory " + formatBytes(122112)),
+    // 24 x 16 pixels x 150 bytes = 57 600 bytes: the merged film and one part at a time (the
+    // merge model of docs/scale-out.md, fitted to the 4K measurement).
+    EXPECT_NE(run.output.find("# merge: estimated peak memory " + formatBytes(57600)),
               std::string::npos)
         << run.output;
     // Tiles for the Whitted tracer: four --crop windows of the 2x2 grid.

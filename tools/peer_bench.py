@@ -253,7 +253,7 @@ def main():
     parser.add_argument("--width", type=int, default=256, help="width = height, pixels")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--sampler", default="independent",
-                        help="Mitsuba sampler (snell's is independent per sample)")
+                        help="Mitsuba sampler (snell uses its scene's, Sobol by default)")
     parser.add_argument("--snell", default=os.path.join(REPO, "build", "release", "snell"))
     parser.add_argument("--out", default=os.path.join(REPO, "build", "peer_bench"),
                         help="images and cached references")

@@ -146,15 +146,11 @@ FarmManifest planFarm(const FarmSlurmArgs& args) {
     return m;
 }
 
-// The merge job's peak memory, from the 4K measurement of docs/scale-out.md: 150 bytes a
-// pixel for the first part, the merged film and the write, plus one in-memory film (56 bytes
-// a pixel: PixelStats) for every further sample part, since `snell merge` holds them all.
-// Tiles add up to one image.
+// The merge job's peak memory, from the measurements of docs/scale-out.md: 150 bytes a pixel
+// for the merged film, the one part `snell merge` holds while it merges it, and the write,
+// whatever the number of parts.
 std::uint64_t estimatedMergeBytes(const FarmSplit& split) {
-    const auto pixels = static_cast<std::uint64_t>(split.width) * split.height;
-    const std::uint64_t further =
-        split.kind == SplitKind::Samples ? split.parts.size() - 1 : std::uint64_t{1};
-    return pixels * (150 + 56 * further);
+    return static_cast<std::uint64_t>(split.width) * split.height * 150;
 }
 
 // The first difference between the render an earlier submission set up and this one, or

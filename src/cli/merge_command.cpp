@@ -29,18 +29,18 @@ struct MergeArgs {
     std::string output;
 };
 
+// What a part's header says; its pixels are read only when they are merged, one part at a
+// time, so the merge holds the result and one part (docs/scale-out.md, "The merge").
 struct Part {
     std::string path;
     std::string integrator;  // "whitted", "raster" or "mc"
     CropWindow window;       // the whole image when the part is not a crop
     SampleRange range;       // mc
-    Film film;               // mc
-    Image image;             // whitted, raster
     std::string sceneHash;
     std::string seed;
     std::string sampler;
     std::string scene;
-    ImageMetadata metadata;
+    ImageMetadata header;
 };
 
 std::string attribute(const ImageMetadata& metadata, const std::string& key) {
@@ -55,7 +55,9 @@ Part readPart(const std::string& path) {
     const auto fail = [&](const std::string& message) {
         throw UserError(SourceLocation{path, "", 0, 0}, message);
     };
-    const ImageMetadata header = readExrMetadata(path);
+    int width = 0, height = 0;
+    part.header = readExrMetadata(path, &width, &height);
+    const ImageMetadata& header = part.header;
     part.integrator = attribute(header, "snell:integrator");
     if (part.integrator == "mc") {
         const std::string range = attribute(header, kMetaSampleRange);
@@ -67,10 +69,8 @@ Part readPart(const std::string& path) {
         } catch (const UserError&) {
             fail("corrupt sample range \"" + range + "\" in its metadata");
         }
-        part.film = readFilm(path, &part.metadata);
     } else if (part.integrator == "whitted" || part.integrator == "raster") {
         part.range = {0, 1};  // no samples to split: every pixel once
-        part.image = readImage(path, &part.metadata);
         if (const std::string missing = attribute(header, kMetaIncomplete); !missing.empty())
             fail("an incomplete render (" + missing + " rendered) cannot be merged");
     } else {
@@ -87,11 +87,15 @@ Part readPart(const std::string& path) {
     part.seed = attribute(header, "snell:seed");
     part.sampler = attribute(header, "snell:sampler");
     part.scene = attribute(header, "snell:scene");
-    const int width = part.integrator == "mc" ? part.film.width() : part.image.width;
-    const int height = part.integrator == "mc" ? part.film.height() : part.image.height;
-    part.window =
-        part.metadata.crop.value_or(CropWindow{PixelRect::whole(width, height), width, height});
+    part.window = header.crop.value_or(CropWindow{PixelRect::whole(width, height), width, height});
     return part;
+}
+
+// A part's pixels are read when it is merged; their size must be the window its header named.
+void checkPixelSize(const Part& part, int width, int height) {
+    if (width != part.window.rect.width() || height != part.window.rect.height())
+        throw UserError(SourceLocation{part.path, "", 0, 0},
+                        "its pixels are not the size of its data window");
 }
 
 std::string sizeText(const CropWindow& window) {
@@ -135,19 +139,21 @@ int runMerge(const MergeArgs& args) {
     for (const Part& p : parts) layout.push_back({p.path, p.window.rect, p.range});
     const SampleRange range = checkPartCoverage(layout, width, height, monteCarlo);
     const bool crops = std::any_of(parts.begin(), parts.end(),
-                                   [](const Part& p) { return p.metadata.crop.has_value(); });
+                                   [](const Part& p) { return p.header.crop.has_value(); });
     const std::string mergedFrom = std::to_string(parts.size()) + " parts";
 
     if (!monteCarlo) {  // crops of one image: each pixel copied from the one part holding it
         Image merged(width, height);
         for (const Part& p : parts) {
+            const Image image = readImage(p.path);
+            checkPixelSize(p, image.width, image.height);
             const PixelRect& rect = p.window.rect;
             for (int y = rect.y0; y < rect.y1; ++y)
                 for (int x = rect.x0; x < rect.x1; ++x)
-                    merged.set(x, y, p.image.at(x - rect.x0, y - rect.y0));
+                    merged.set(x, y, image.at(x - rect.x0, y - rect.y0));
         }
         ImageMetadata metadata;
-        metadata.attributes = first.metadata.attributes;
+        metadata.attributes = first.header.attributes;
         metadata.attributes.emplace_back("snell:merged_from", mergedFrom);
         writeImage(args.output, merged, metadata);
         std::fprintf(stderr, "wrote %s: %zu crops of the %dx%d %s render\n", args.output.c_str(),
@@ -166,12 +172,14 @@ int runMerge(const MergeArgs& args) {
                      [](const Part* a, const Part* b) { return a->range.begin < b->range.begin; });
     Film merged(width, height);
     for (const Part* p : sorted) {
+        const Film film = readFilm(p->path);
+        checkPixelSize(*p, film.width(), film.height());
         const PixelRect& rect = p->window.rect;
         for (int y = rect.y0; y < rect.y1; ++y)
             for (int x = rect.x0; x < rect.x1; ++x)
                 merged.pixel(static_cast<std::size_t>(y) * width + x)
-                    .merge(p->film.pixel(static_cast<std::size_t>(y - rect.y0) * rect.width() +
-                                         (x - rect.x0)));
+                    .merge(film.pixel(static_cast<std::size_t>(y - rect.y0) * rect.width() +
+                                      (x - rect.x0)));
     }
     const FilmError estimate = merged.estimateError();
     const double spp =

@@ -106,8 +106,11 @@ DecodedImage decodeExr(const std::string& path,
     return image;
 }
 
-ImageMetadata decodeExrMetadata(const std::string& path) {
+ImageMetadata decodeExrMetadata(const std::string& path, int* width, int* height) {
     const Imf::InputFile file(path.c_str());
+    const Imath::Box2i window = file.header().dataWindow();
+    if (width) *width = window.max.x - window.min.x + 1;
+    if (height) *height = window.max.y - window.min.y + 1;
     return metadataOf(file.header());
 }
 

@@ -28,9 +28,10 @@ struct ExrLayout {
 DecodedImage decodeExr(const std::string& path,
                        const std::function<void(const ExrLayout&)>& check = {});
 
-// The header's string attributes and crop, without reading the pixels. Throws std::exception
-// with OpenEXR's reason.
-ImageMetadata decodeExrMetadata(const std::string& path);
+// The header's string attributes and crop, and the data window's size when asked, without
+// reading the pixels. Throws std::exception with OpenEXR's reason.
+ImageMetadata decodeExrMetadata(const std::string& path, int* width = nullptr,
+                                int* height = nullptr);
 
 // A crop (metadata.crop) is written as the data window inside the full image's display window.
 // Writes `channelNames.size()` float32 channels a pixel, zip-compressed, with `metadata` as

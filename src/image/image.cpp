@@ -184,10 +184,10 @@ void writeExrChannels(const std::string& path, int width, int height,
     });
 }
 
-ImageMetadata readExrMetadata(const std::string& path) {
+ImageMetadata readExrMetadata(const std::string& path, int* width, int* height) {
     checkExrHeader(path);  // OpenEXR allocates what a header declares: check it first
     try {
-        return decodeExrMetadata(path);
+        return decodeExrMetadata(path, width, height);
     } catch (const std::exception& e) {
         throw UserError(SourceLocation{path, "", 0, 0},
                         std::string("cannot read the image: ") + e.what());

@@ -79,9 +79,10 @@ void writeExrChannels(const std::string& path, int width, int height,
 // integer formats (PNG, JPEG) are decoded from sRGB.
 Image readImage(const std::string& path, ImageMetadata* metadata = nullptr);
 
-// The metadata of the EXR file at `path` (its string attributes and crop window), without
-// decoding its pixels; a UserError naming the file when it is not a readable EXR.
-ImageMetadata readExrMetadata(const std::string& path);
+// The metadata of the EXR file at `path` (its string attributes and crop window), and the
+// size of the pixels it holds when `width` and `height` are given, without decoding its
+// pixels; a UserError naming the file when it is not a readable EXR.
+ImageMetadata readExrMetadata(const std::string& path, int* width = nullptr, int* height = nullptr);
 
 // Checks, before a long render, that `path` has a known extension and its folder is writable.
 void checkWritableImagePath(const std::string& path);

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "chi_square.h"
 #include "snell/sampling/rng.h"
 #include "snell/textures/texture.h"
@@ -39,6 +43,36 @@ TEST(Distribution2D, InverseCdfOfOneRowIsPiecewiseLinear) {
     EXPECT_DOUBLE_EQ(b.pdf, 1.5);
     // One row: v = 1 - u.y (row 0 at the top, v up).
     EXPECT_DOUBLE_EQ(a.uv.y, 0.7);
+}
+
+TEST(Distribution2D, GuideTablePicksTheCellOfTheBinarySearch) {
+    // The guide-table search must find the cell the plain inverse CDF defines: the first i
+    // with cdf[i + 1] > u, cdf built as the constructor does (running sums over the total,
+    // the last value 1). 1000 cells with runs of zero weight and one spike of 1e6, so that many
+    // cells share a bucket and many buckets share a cell; u at random, at 0, just below 1 and
+    // exactly on every cdf value (where the backward step of the search matters).
+    const int n = 1000;
+    std::vector<double> w(n);
+    for (int i = 0; i < n; ++i) w[i] = (i / 37) % 3 == 0 ? 0.0 : 1.0 + (i * 7919) % 13;
+    w[400] = 1e6;
+    const Distribution2D d(w, n, 1);
+    std::vector<double> cdf(n + 1, 0.0);
+    for (int i = 0; i < n; ++i) cdf[i + 1] = cdf[i] + w[i];
+    const double sum = cdf[n];
+    for (int i = 1; i <= n; ++i) cdf[i] /= sum;
+    cdf[n] = 1.0;
+    auto expected = [&](double u) {
+        const auto above = std::upper_bound(cdf.begin() + 1, cdf.end(), u);
+        return std::clamp(static_cast<int>(above - cdf.begin()) - 1, 0, n - 1);
+    };
+    std::vector<double> us = {0.0, std::nextafter(1.0, 0.0)};
+    for (int i = 0; i <= n; ++i) {
+        us.push_back(std::min(cdf[i], std::nextafter(1.0, 0.0)));
+        us.push_back(std::nextafter(cdf[i], 0.0));
+    }
+    SampleStream stream(7, 0, 0);
+    for (int k = 0; k < 20000; ++k) us.push_back(stream.next());
+    for (double u : us) ASSERT_EQ(d.sample(Vec2(u, 0.5)).column, expected(u)) << "u = " << u;
 }
 
 TEST(Distribution2D, SamplesLieInTheirCellAndAgreeWithPdf) {

@@ -54,6 +54,26 @@ TEST_F(CliTest, RendersPngAndExr) {
     }
 }
 
+TEST_F(CliTest, OneSamplePerPixelSaysItsErrorIsUnknown) {
+    // One sample has no sample variance (image/film.h): the estimate is not a number, which the
+    // summary says in words; with 2 samples per pixel it is a percentage again.
+    const std::string scene = write("tiny.json", kTiny);
+    const std::string out = dir_ + "/out.exr";
+    const test::CommandResult one =
+        test::runSnell("render " + scene + " --mode mc --spp 1 -o " + out);
+    EXPECT_EQ(one.exitCode, 0) << one.output;
+    EXPECT_NE(one.output.find("estimated relative RMSE unknown (needs 2 samples per pixel)"),
+              std::string::npos)
+        << one.output;
+    EXPECT_EQ(one.output.find("nan"), std::string::npos) << one.output;
+    const test::CommandResult two =
+        test::runSnell("render " + scene + " --mode mc --spp 2 -o " + out);
+    EXPECT_EQ(two.exitCode, 0) << two.output;
+    const std::string summary = two.output.substr(two.output.find("summary:"));
+    EXPECT_NE(summary.find("%\n"), std::string::npos) << two.output;
+    EXPECT_EQ(summary.find("unknown"), std::string::npos) << two.output;
+}
+
 TEST_F(CliTest, MalformedJson) {
     expectFailure("render " + write("bad.json", "{\"camera\": {\n  \"fov\": 40,,\n}}"),
                   "bad.json:2:13: invalid JSON");

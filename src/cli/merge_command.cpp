@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "progress.h"
 #include "snell/core/error.h"
 #include "snell/core/file_names.h"
 #include "snell/image/film.h"
@@ -198,8 +199,8 @@ int runMerge(const MergeArgs& args) {
     std::fprintf(stderr, "wrote %s: %zu parts%s, samples %s%s\n", args.output.c_str(), parts.size(),
                  crops ? " (crops)" : "", toString(range).c_str(),
                  range.begin != 0 ? " (not starting at 0)" : "");
-    std::printf("summary: %.2f spp, estimated relative RMSE %.4f%%\n", spp,
-                100.0 * estimate.relativeRmse);
+    std::printf("summary: %.2f spp, estimated relative RMSE %s\n", spp,
+                relativeErrorText(estimate.relativeRmse, 4).c_str());
     return 0;
 }
 

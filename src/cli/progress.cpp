@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace snell::cli {
@@ -45,6 +46,13 @@ void ProgressBar::finish() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (shown_ && !finished_) std::fprintf(stderr, "\n");
     finished_ = true;
+}
+
+std::string relativeErrorText(double relativeRmse, int decimals) {
+    if (std::isnan(relativeRmse)) return "unknown (needs 2 samples per pixel)";
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f%%", decimals, 100.0 * relativeRmse);
+    return text;
 }
 
 }  // namespace snell::cli

@@ -27,4 +27,9 @@ class ProgressBar {
     bool terminal_ = false;  // stderr is a terminal
 };
 
+// An estimated relative RMSE (image/film.h) as a percentage with `decimals` digits, or
+// "unknown (needs 2 samples per pixel)" when it is not a number: one sample per pixel has no
+// sample variance to estimate it from.
+std::string relativeErrorText(double relativeRmse, int decimals);
+
 }  // namespace snell::cli

@@ -5,6 +5,7 @@
 //              [--sampler sobol|independent] [--log FILE.csv] [--reference REF.exr]
 //              [--crop X0:X1,Y0:Y1]
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -184,9 +185,13 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene,
     options.cancel = interrupt.flag();
     const ProgressiveResult result =
         renderProgressive(scene, accel, options, [&](const PassReport& r) {
-            std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %.4g, rel. %.3f%%",
-                         r.pass, r.seconds, r.spp, r.estimate.rmse,
-                         100.0 * r.estimate.relativeRmse);
+            if (std::isnan(r.estimate.rmse))
+                std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %s", r.pass,
+                             r.seconds, r.spp, relativeErrorText(r.estimate.rmse, 0).c_str());
+            else
+                std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %.4g, rel. %s",
+                             r.pass, r.seconds, r.spp, r.estimate.rmse,
+                             relativeErrorText(r.estimate.relativeRmse, 3).c_str());
             if (r.truth)
                 std::fprintf(stderr, " | true RMSE %.4g, relMSE %.4g, MAE %.4g", r.truth->rmse,
                              r.truth->relativeMse, r.truth->mae);
@@ -245,8 +250,8 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene,
         result.lostSamples
             ? (", " + std::to_string(result.lostSamples) + " BSDF samples lost").c_str()
             : "");
-    std::printf("summary: %.2f spp, %.3f s, estimated relative RMSE %.4f%%\n", last.spp,
-                result.seconds, 100.0 * last.estimate.relativeRmse);
+    std::printf("summary: %.2f spp, %.3f s, estimated relative RMSE %s\n", last.spp, result.seconds,
+                relativeErrorText(last.estimate.relativeRmse, 4).c_str());
     return interrupt.exitStatus();
 }
 

@@ -414,18 +414,7 @@ TEST(Decal, OpacityCutoffMakesCoverageAllOrNothingInEveryRenderer) {
     Scene scene = parseScene(decalScene(setup), folder + "/decal.json");
     decodeTextures(scene);
     EXPECT_EQ(scene.materials[1].opacityCutoff, 0.5);
-    const Accel accel(scene);
-    const PathTracer tracer(scene, accel);
-    const ProjectiveCamera camera(scene.camera);
-    Image traced(64, 48);
-    for (int y = 0; y < 48; ++y)
-        for (int x = 0; x < 64; ++x) {
-            SampleStream stream(5, static_cast<std::uint64_t>(y * 64 + x), 0);
-            PathContext context;
-            traced.set(x, y,
-                       tracer.radiance(camera.position, camera.ray(x + 0.5, y + 0.5).direction,
-                                       stream, context));
-        }
+    const Image traced = test::traceOneSamplePerPixel(scene, 5);
     const Quad& decal = scene.objects[1].quad;
     for (const Image& image : {test::renderWhittedScene(scene, 2), rasterImage(scene), traced}) {
         int wrong = 0, kept = 0, cut = 0;

@@ -136,17 +136,7 @@ TEST(GltfAlpha, MaskCutsOutBelowTheCutoffInEveryRenderer) {
     const Vec3 alphas(1.0, 0.0, 0.5);
     const double cutoff = 0.3;
     const Scene scene = importAndFrame(alphaTriangle("MASK", 1.0, alphas, cutoff), "mask.gltf");
-    const Accel accel(scene);
-    const PathTracer tracer(scene, accel);
-    const ProjectiveCamera camera(scene.camera);
-    Image traced(32, 32);
-    for (int y = 0; y < 32; ++y)
-        for (int x = 0; x < 32; ++x) {
-            SampleStream stream(3, static_cast<std::uint64_t>(y * 32 + x), 0);
-            PathContext context;
-            const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
-            traced.set(x, y, tracer.radiance(ray.origin, ray.direction, stream, context));
-        }
+    const Image traced = test::traceOneSamplePerPixel(scene, 3);
     const Image images[3] = {test::renderWhittedScene(scene, 1), rasterImage(scene), traced};
     for (int r = 0; r < 3; ++r) {
         int shown = 0, cut = 0;

@@ -11,6 +11,7 @@
 #include "snell/accel/accel.h"
 #include "snell/camera/camera.h"
 #include "snell/image/image.h"
+#include "snell/integrators/path_tracer.h"
 #include "snell/integrators/render.h"
 #include "snell/scene/plan.h"
 #include "snell/scene/scene_loader.h"
@@ -25,6 +26,24 @@ inline Image renderWhittedScene(const Scene& scene, int threads = 0, std::uint64
     options.threads = threads;
     options.seed = seed;
     return renderWhitted(scene, accel, plan, options).image;
+}
+
+// One Monte Carlo path per pixel centre, seeded by (seed, pixel index): an image a test can
+// compare pixel by pixel with the Whitted and raster ones (no jitter, no film).
+inline Image traceOneSamplePerPixel(const Scene& scene, std::uint64_t seed) {
+    const Accel accel(scene);
+    const PathTracer tracer(scene, accel);
+    const ProjectiveCamera camera(scene.camera);
+    const int width = scene.camera.width, height = scene.camera.height;
+    Image image(width, height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            SampleStream stream(seed, static_cast<std::uint64_t>(y * width + x), 0);
+            PathContext context;
+            const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
+            image.set(x, y, tracer.radiance(ray.origin, ray.direction, stream, context));
+        }
+    return image;
 }
 
 inline Image renderWhittedText(const std::string& json) {

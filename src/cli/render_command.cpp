@@ -185,9 +185,10 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene,
     options.cancel = interrupt.flag();
     const ProgressiveResult result =
         renderProgressive(scene, accel, options, [&](const PassReport& r) {
-            if (std::isnan(r.estimate.rmse))
+            if (std::isnan(r.estimate.rmse))  // one sample a pixel: no variance yet
                 std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %s", r.pass,
-                             r.seconds, r.spp, relativeErrorText(r.estimate.rmse, 0).c_str());
+                             r.seconds, r.spp,
+                             relativeErrorText(r.estimate.relativeRmse, 0).c_str());
             else
                 std::fprintf(stderr, "pass %3d: %9.3f s, %9.2f spp, est. RMSE %.4g, rel. %s",
                              r.pass, r.seconds, r.spp, r.estimate.rmse,

@@ -67,6 +67,21 @@ void addJobEntries(const std::string& id, const std::string& state, const std::s
     }
 }
 
+// Lines "JOBID|STATE|THIRD" of squeue or sacct: the state's first word (sacct may append
+// "by UID"; squeue's states are one word), the third field as the reason or exit code.
+std::vector<JobState> parseJobLines(const std::string& text) {
+    std::vector<JobState> jobs;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        const std::vector<std::string> f = splitFields(line);
+        if (f.size() < 2) continue;
+        addJobEntries(f[0], f[1].substr(0, f[1].find(' ')), f.size() > 2 ? f[2] : std::string(),
+                      jobs);
+    }
+    return jobs;
+}
+
 }  // namespace
 
 std::string parseSubmittedJobId(const std::string& sbatchOutput) {
@@ -99,28 +114,11 @@ bool cancelJob(const std::string& jobId, std::string* why) {
 }
 
 std::vector<JobState> parseSqueueLines(const std::string& text) {
-    std::vector<JobState> jobs;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        const std::vector<std::string> f = splitFields(line);
-        if (f.size() < 2) continue;
-        addJobEntries(f[0], f[1], f.size() > 2 ? f[2] : std::string(), jobs);
-    }
-    return jobs;
+    return parseJobLines(text);
 }
 
 std::vector<JobState> parseSacctLines(const std::string& text) {
-    std::vector<JobState> jobs;
-    std::istringstream in(text);
-    std::string line;
-    while (std::getline(in, line)) {
-        const std::vector<std::string> f = splitFields(line);
-        if (f.size() < 2) continue;
-        addJobEntries(f[0], f[1].substr(0, f[1].find(' ')), f.size() > 2 ? f[2] : std::string(),
-                      jobs);
-    }
-    return jobs;
+    return parseJobLines(text);
 }
 
 QueueSnapshot queryJobs(const std::vector<std::string>& jobIds) {

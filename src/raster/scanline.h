@@ -19,6 +19,7 @@
 // the attributes themselves are interpolated, as the lecture does.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace snell::raster_detail {
@@ -31,6 +32,18 @@ struct ScreenVertex {
     double invW;               // 1 / w_clip
     const double* attributes;  // K values
 };
+
+// Canonical vertex order: by y, then by x, so every edge runs top to bottom (scanTriangle
+// and the depth-only scanline of shadow_map.cpp, which must agree to the bit).
+template <typename Vertex>
+void sortTopToBottom(const Vertex* (&v)[3]) {
+    auto above = [](const Vertex* a, const Vertex* b) {
+        return a->y < b->y || (a->y == b->y && a->x < b->x);
+    };
+    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    if (above(v[2], v[1])) std::swap(v[1], v[2]);
+    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+}
 
 // Scratch memory for one thread: the vertex values and the two edge values of a row.
 struct ScanlineScratch {
@@ -54,14 +67,8 @@ template <typename Fragment>
 long long scanTriangle(const ScreenVertex (&input)[3], int k, bool perspective, int width,
                        int height, int firstRow, int endRow, int firstColumn, int endColumn,
                        ScanlineScratch& scratch, Fragment&& fragment) {
-    // Canonical vertex order: by y, then by x, so every edge runs top to bottom.
     const ScreenVertex* v[3] = {&input[0], &input[1], &input[2]};
-    auto above = [](const ScreenVertex* a, const ScreenVertex* b) {
-        return a->y < b->y || (a->y == b->y && a->x < b->x);
-    };
-    if (above(v[1], v[0])) std::swap(v[0], v[1]);
-    if (above(v[2], v[1])) std::swap(v[1], v[2]);
-    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    sortTopToBottom(v);
     const double y0 = v[0]->y, y1 = v[1]->y, y2 = v[2]->y;
     if (!(y2 > y0)) return 0;
     // Which side of the long edge v0-v2 the middle vertex lies on (y down: < 0 is left).

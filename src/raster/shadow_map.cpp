@@ -64,12 +64,7 @@ struct DepthVertex {
 // left out is what a depth map does not read (NDC z, attribute buffers, the fragment count).
 void scanDepth(const DepthVertex& a, const DepthVertex& b, const DepthVertex& c, DepthView& view) {
     const DepthVertex* v[3] = {&a, &b, &c};
-    auto above = [](const DepthVertex* p, const DepthVertex* q) {
-        return p->y < q->y || (p->y == q->y && p->x < q->x);
-    };
-    if (above(v[1], v[0])) std::swap(v[0], v[1]);
-    if (above(v[2], v[1])) std::swap(v[1], v[2]);
-    if (above(v[1], v[0])) std::swap(v[0], v[1]);
+    raster_detail::sortTopToBottom(v);
     const double y0 = v[0]->y, y1 = v[1]->y, y2 = v[2]->y;
     if (!(y2 > y0)) return;
     const double side = (v[1]->x - v[0]->x) * (y2 - y0) - (y1 - y0) * (v[2]->x - v[0]->x);

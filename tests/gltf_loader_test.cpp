@@ -259,25 +259,25 @@ TEST_F(GltfLoader, LightsSpotGivesThreeGltfSpots) {
     EXPECT_FALSE(anyWarningContains(imported, "SpotRed"));
 }
 
-TEST_F(GltfLoader, IorGivesDielectricMaterials) {
+TEST_F(GltfLoader, IorGivesTransmittingPbrMaterials) {
     const GltfImport imported = importGltfScene(kAssets + "17_ior/17_ior.gltf");
     std::multiset<double> iors;
     for (const Object& o : imported.scene.objects) {
         const Material& m = imported.scene.materials[static_cast<std::size_t>(o.material)];
-        if (const GlassMaterial* glass = m.glass()) {
-            // No KHR_materials_volume: thin-walled, which snell draws smooth (warned);
-            // baseColorFactor 0.8 x transmissionFactor 0.5.
-            EXPECT_EQ(m.type(), MaterialType::Glass) << m.name;
-            EXPECT_TRUE(glass->thinWalled) << m.name;
-            iors.insert(glass->ior);
-            EXPECT_NEAR(glass->tint.r, 0.4, 1e-6);
-            EXPECT_EQ(m.local.kd, Color(0.0));
+        const PbrMaterial* pbr = m.as<PbrMaterial>();
+        ASSERT_TRUE(pbr) << m.name;
+        EXPECT_NEAR(pbr->roughness, 0.4, 1e-6);
+        EXPECT_EQ(pbr->metallic, 0.0);
+        if (pbr->transmits()) {
+            // No KHR_materials_volume: thin-walled; transmissionFactor 0.5 of the dielectric
+            // passes the glass lobe, tinted by baseColorFactor 0.8.
+            EXPECT_TRUE(pbr->thinWalled) << m.name;
+            EXPECT_EQ(pbr->transmission, 0.5) << m.name;
+            EXPECT_NEAR(pbr->baseColor.r, 0.8, 1e-6);
+            EXPECT_FALSE(m.boundsMedium());
+            iors.insert(pbr->ior);
         } else {
-            const PbrMaterial* pbr = m.as<PbrMaterial>();
-            ASSERT_TRUE(pbr) << m.name;
             EXPECT_TRUE(m.name == "pbr" || m.name == "ior_2_no_transmission") << m.name;
-            EXPECT_NEAR(pbr->roughness, 0.4, 1e-6);
-            EXPECT_EQ(pbr->metallic, 0.0);
         }
     }
     ASSERT_EQ(iors.size(), 3u);
@@ -285,9 +285,9 @@ TEST_F(GltfLoader, IorGivesDielectricMaterials) {
     EXPECT_NEAR(*it++, 1.45, 1e-6);
     EXPECT_NEAR(*it++, 1.5, 1e-6);
     EXPECT_NEAR(*it++, 2.0, 1e-6);
-    // transmission 0.5 scales the transmitted light; the missing diffuse part is said.
-    EXPECT_TRUE(anyWarningContains(imported, "ior_1.45", "transmission 0.5"));
-    EXPECT_TRUE(anyWarningContains(imported, "ior_1.45", "thin sheet is smooth"));
+    // Partial and rough thin-walled transmission are drawn as the specification says: no
+    // warning about them any more.
+    EXPECT_FALSE(anyWarningContains(imported, "ior_1.45"));
 }
 
 TEST_F(GltfLoader, TexturesAreImported) {

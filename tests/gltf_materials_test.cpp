@@ -250,19 +250,20 @@ TEST_F(GltfMaterials, VolumeGivesBeerLambertAbsorption) {
             std::find_if(imported.scene.materials.begin(), imported.scene.materials.end(),
                          [&](const Material& m) { return m.name == g["name"]; });
         if (it == imported.scene.materials.end()) continue;  // not used by a node
-        const GlassMaterial* glass = it->glass();
-        ASSERT_TRUE(glass) << it->name;
+        const PbrMaterial* pbr = it->as<PbrMaterial>();
+        ASSERT_TRUE(pbr && pbr->transmits()) << it->name;
         if (v.value("thicknessFactor", 0.0) > 0.0) {
+            ASSERT_TRUE(it->boundsMedium()) << it->name;
             const double d = v["attenuationDistance"].get<double>();
             for (int c = 0; c < 3; ++c)
-                EXPECT_NEAR(glass->absorption()[c],
+                EXPECT_NEAR(it->mediumAbsorption()[c],
                             -std::log(v["attenuationColor"][c].get<double>()) / d, 1e-12)
                     << it->name;
-            EXPECT_FALSE(glass->thinWalled) << it->name;
+            EXPECT_FALSE(pbr->thinWalled) << it->name;
         } else {
             // thicknessFactor 0 is thin-walled (KHR_materials_volume): a sheet, no volume.
-            EXPECT_TRUE(glass->thinWalled) << it->name;
-            EXPECT_FALSE(glass->absorbs()) << it->name;
+            EXPECT_TRUE(pbr->thinWalled) << it->name;
+            EXPECT_FALSE(it->boundsMedium()) << it->name;
         }
         ++checked;
     }
@@ -322,14 +323,14 @@ TEST_F(GltfMaterials, AttenuationRowsFollowBeerLambertThroughASlab) {
     const Material reference = material("R5_Attenuation_1.0");
     for (const char* name : {"R5_Attenuation_1.5", "R5_Attenuation_2.0", "R5_Attenuation_0.50"}) {
         const Material other = material(name);
-        const double n = other.glass()->ior;
-        ASSERT_EQ(n, reference.glass()->ior);
+        const double n = other.mediumIor();
+        ASSERT_EQ(n, reference.mediumIor());
         const double R = (n - 1) * (n - 1) / ((n + 1) * (n + 1));
         auto series = [&](const Color& sigma) {
             return glm::exp(-L * sigma) / (Color(1.0) - R * R * glm::exp(-2.0 * L * sigma));
         };
         const Color expected =
-            series(other.glass()->absorption()) / series(reference.glass()->absorption());
+            series(other.mediumAbsorption()) / series(reference.mediumAbsorption());
         for (bool mc : {false, true}) {
             const Color ratio = transmitted(other, mc) / transmitted(reference, mc);
             for (int c = 0; c < 3; ++c)
@@ -339,9 +340,10 @@ TEST_F(GltfMaterials, AttenuationRowsFollowBeerLambertThroughASlab) {
     }
 }
 
-// 17_ior: the transmissive spheres are glass, and they are not black: in front of a grey
-// background (the file has none; the default is black) each shows it, tinted by
-// 0.8 x 0.5 per crossing, with Fresnel losses: between 0.02 and the background's 0.5.
+// 17_ior: the transmissive spheres are transmitting pbr, and they are not black: in front of
+// a grey background (the file has none; the default is black) each shows it, through the glass
+// lobe's share 0.5 tinted by 0.8 per crossing, with Fresnel losses: between 0.02 and the
+// background's 0.5.
 TEST_F(GltfMaterials, IorRowIsGlassAndVisible) {
     Scene scene = importGltfScene(kAssets + "17_ior/17_ior.gltf").scene;
     scene.background = Color(0.5);
@@ -351,7 +353,8 @@ TEST_F(GltfMaterials, IorRowIsGlassAndVisible) {
     const ProjectiveCamera camera(scene.camera);
     int glassSeen = 0;
     for (const Object& o : scene.objects) {
-        if (!scene.materials[static_cast<std::size_t>(o.material)].isDielectric()) continue;
+        const auto* pbr = scene.materials[static_cast<std::size_t>(o.material)].as<PbrMaterial>();
+        if (!pbr || !pbr->transmits()) continue;
         const Bounds b = objectBounds(o);
         const Vec2 px = project(camera, 0.5 * (b.lo + b.hi));
         const int x = static_cast<int>(px.x), y = static_cast<int>(px.y);
@@ -363,13 +366,16 @@ TEST_F(GltfMaterials, IorRowIsGlassAndVisible) {
     EXPECT_GE(glassSeen, 1);
 }
 
-// 17_ior's three glass cubes (2 m side, centres (6, 0, 0), (9, 0, 0), (12, 0, 0), ior 2, 1.45
-// and 1.5, tint 0.8 x 0.5) have no KHR_materials_volume, so they are thin-walled: each face
-// a sheet of that index. The rows differ as the spec says, by their index:
-// - seen head-on against an emitter of radiance 1 behind, light crosses two parallel sheets,
-//   each reflecting R' = 2R/(1 + R) with R = ((n - 1)/(n + 1))^2 (Fresnel at normal
-//   incidence) and passing t = (1 - R') x 0.4; with the inter-reflections between the two
-//   the radiance is t^2 / (1 - R'^2): 0.1404, 0.1371 and 0.1067 for 1.45, 1.5 and 2;
+// 17_ior's three transmitting cubes (2 m side, centres (6, 0, 0), (9, 0, 0), (12, 0, 0), ior 2,
+// 1.45 and 1.5, transmission 0.5, base colour 0.8, roughness 0.4) have no KHR_materials_volume,
+// so they are thin-walled: each face a sheet of that index. The rows differ as the spec says,
+// by their index:
+// - seen head-on against an emitter of radiance 1 behind, light crosses two parallel sheets.
+//   The glass lobe (w = 0.5 of each, drawn smooth by Whitted) reflects w R' with R' = 2R/(1 + R),
+//   R = ((n - 1)/(n + 1))^2 (Fresnel at normal incidence), and passes t = w (1 - R') x 0.8; the
+//   rough pbr part reflects no other surface in Whitted. With the inter-reflections between the
+//   two sheets the radiance is t^2 / (1 - (w R')^2): 0.1399, 0.1365 and 0.1034 for 1.45, 1.5
+//   and 2 (the old glass approximation, reflecting R' in full, gave 0.1404, 0.1371, 0.1067);
 // - seen at 45 degrees nothing bends: the edge of an emitting strip behind a cube is where
 //   the straight line puts it;
 // - made solid (thinWalled off, as if the file had a volume), each cube refracts by Snell's
@@ -398,10 +404,10 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
         throw std::runtime_error("no cube at " + std::to_string(c.centre));
     };
     for (const Cube& c : cubes) {
-        const Material& glass = glassOf(c);
-        ASSERT_TRUE(glass.glass()) << c.centre;
-        ASSERT_DOUBLE_EQ(glass.glass()->ior, c.ior);
-        EXPECT_TRUE(glass.glass()->thinWalled) << c.ior;
+        const PbrMaterial* pbr = glassOf(c).as<PbrMaterial>();
+        ASSERT_TRUE(pbr && pbr->transmits()) << c.centre;
+        ASSERT_DOUBLE_EQ(pbr->ior, c.ior);
+        EXPECT_TRUE(pbr->thinWalled) << c.ior;
     }
     auto addEmitter = [&](const Vec3& corner, const Vec3& u, const Vec3& v) {
         Object o;
@@ -432,8 +438,8 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
         look(c, Vec3(0.0, 0.0, -1.0));
         const Image image = test::renderWhittedScene(scene, 1);
         const double R = std::pow((c.ior - 1.0) / (c.ior + 1.0), 2.0);
-        const double sheetR = 2.0 * R / (1.0 + R), t = (1.0 - sheetR) * 0.8 * 0.5;
-        const double expected = t * t / (1.0 - sheetR * sheetR);
+        const double w = 0.5, sheetR = 2.0 * R / (1.0 + R), t = w * (1.0 - sheetR) * 0.8;
+        const double expected = t * t / (1.0 - w * sheetR * w * sheetR);
         // The middle of the face (columns 110 to 190 of 300 see x within 0.2 m of the centre).
         for (int x = 110; x < 190; ++x)
             EXPECT_NEAR(image.at(x, 1).r, expected, 2e-4) << "ior " << c.ior << " column " << x;
@@ -443,7 +449,7 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
     const double theta = radians(45.0);
     const Vec3 view(std::sin(theta), 0.0, -std::cos(theta));
     for (const bool solid : {false, true}) {
-        for (const Cube& c : cubes) glassOf(c).as<GlassMaterial>()->thinWalled = !solid;
+        for (const Cube& c : cubes) glassOf(c).as<PbrMaterial>()->thinWalled = !solid;
         for (const Cube& c : cubes) {
             scene.objects.resize(cubesOnly);
             addEmitter(Vec3(c.centre + 1.4, -2.0, -2.0), Vec3(1.0, 0.0, 0.0), Vec3(0.0, 4.0, 0.0));
@@ -492,6 +498,74 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
             }
         }
     }
+}
+
+// TransmissionTest and TransmissionRoughnessTest (Khronos sample assets): every material with
+// KHR_materials_transmission imports as pbr carrying the file's transmissionFactor, its
+// transmissionTexture in the Transmission slot, its metallic and roughness (factors and
+// metallicRoughnessTexture), thin-walled without KHR_materials_volume (or with thickness 0)
+// and solid with one; none of the old glass approximation's warnings is left. Whitted then
+// shows, through each transmitting object facing the camera, the grey background (0.5) seen
+// through its glass lobe: not black, and not brighter than what is behind (nothing is lit).
+TEST_F(GltfMaterials, TransmissionSamplesMapOntoTheSpecificationsMixture) {
+    int checked = 0;
+    for (const char* file : {"TransmissionTest/glTF/TransmissionTest.gltf",
+                             "TransmissionRoughnessTest/glTF/TransmissionRoughnessTest.gltf"}) {
+        const std::string path = kAssets + file;
+        const GltfImport imported = importGltfScene(path);
+        std::ifstream in(path);
+        const json doc = json::parse(in);
+        for (const json& g : doc["materials"]) {
+            if (!g.contains("extensions") ||
+                !g["extensions"].contains("KHR_materials_transmission"))
+                continue;
+            const json& ext = g["extensions"]["KHR_materials_transmission"];
+            const json& mr = g["pbrMetallicRoughness"];
+            for (const Material& m : imported.scene.materials) {
+                if (m.name != g["name"]) continue;
+                const PbrMaterial* p = m.as<PbrMaterial>();
+                ASSERT_TRUE(p) << m.name;
+                EXPECT_DOUBLE_EQ(p->transmission, ext.value("transmissionFactor", 0.0)) << m.name;
+                EXPECT_EQ(m.texture(ColorSlot::Transmission) >= 0,
+                          ext.contains("transmissionTexture"))
+                    << m.name;
+                EXPECT_DOUBLE_EQ(p->metallic, mr.value("metallicFactor", 1.0)) << m.name;
+                EXPECT_NEAR(p->roughness, mr.value("roughnessFactor", 1.0), 1e-7) << m.name;
+                EXPECT_EQ(m.texture(ColorSlot::Metallic) >= 0,
+                          mr.contains("metallicRoughnessTexture"))
+                    << m.name;
+                const bool volume = g["extensions"].contains("KHR_materials_volume") &&
+                                    g["extensions"]["KHR_materials_volume"].value(
+                                        "thicknessFactor", 0.0) > 0.0;
+                EXPECT_EQ(p->thinWalled, !volume) << m.name;
+                EXPECT_EQ(m.boundsMedium(), volume) << m.name;
+                EXPECT_FALSE(anyWarningContains(imported, m.name)) << m.name;
+                ++checked;
+            }
+        }
+        Scene scene = imported.scene;
+        scene.background = Color(0.5);
+        scene.lights.clear();
+        scene.camera.width = 96;
+        scene.camera.height = 54;
+        const Image image = test::renderWhittedScene(scene, 1);
+        const ProjectiveCamera camera(scene.camera);
+        int seen = 0;
+        for (const Object& o : scene.objects) {
+            const auto* p = scene.materials[static_cast<std::size_t>(o.material)].as<PbrMaterial>();
+            if (!p || !p->transmits() || p->metallic > 0.0) continue;
+            const Bounds b = objectBounds(o);
+            const Vec2 px = project(camera, 0.5 * (b.lo + b.hi));
+            const int x = static_cast<int>(px.x), y = static_cast<int>(px.y);
+            if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
+            ++seen;
+            EXPECT_TRUE(isFinite(image.at(x, y))) << o.name;
+            EXPECT_GT(maxComponent(image.at(x, y)), 0.02) << file << " " << o.name;
+            EXPECT_LE(maxComponent(image.at(x, y)), 0.5 + 1e-9) << file << " " << o.name;
+        }
+        EXPECT_GE(seen, 1) << file;
+    }
+    EXPECT_GE(checked, 15);
 }
 
 // --- Small files: embedded and external images, samplers, transforms, errors ---------------

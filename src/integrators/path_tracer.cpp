@@ -266,12 +266,14 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
         }
         const SurfaceHit& hit = *found;
         const Material& material = scene_.materials[static_cast<std::size_t>(hit.material)];
-        // Beer-Lambert absorption (KHR_materials_volume): a ray that meets absorbing glass from
-        // inside has travelled through it. Nested glass is not tracked here (the Whitted
-        // tracer's medium stack does), so this is exact for glass objects that do not overlap.
-        if (const GlassMaterial* glass = material.glass();
-            glass && glass->absorbs() && glm::dot(hit.ng, d) > 0.0)
-            beta *= glm::exp(-glass->absorption() * hit.t);
+        // Beer-Lambert absorption (KHR_materials_volume): a ray that meets absorbing glass (or
+        // transmitting pbr) from inside has travelled through it. Nested glass is not tracked
+        // here (the Whitted tracer's medium stack does), so this is exact for glass objects
+        // that do not overlap.
+        if (material.boundsMedium() && glm::dot(hit.ng, d) > 0.0) {
+            const Color absorption = material.mediumAbsorption();
+            if (maxComponent(absorption) > 0.0) beta *= glm::exp(-absorption * hit.t);
+        }
         const Vec3 wo = -d;
         ShadingPoint point = makeShadingPoint(scene_, hit, wo, surfaceFrames_ || footprints_);
         const CornerHits cornerHits = hitTangentPlane(corners, point);

@@ -24,9 +24,9 @@ constexpr int kMaxCoincidentFaces = 4;
 const Vec3 kMediaProbeDir =
     glm::normalize(Vec3(0.2672612, 0.5345225, 0.8017837) + Vec3(1e-3, -2e-3, 0.0));
 
-// Glass bounding a medium (a thin-walled sheet has none inside).
+// Glass or transmitting pbr bounding a medium (a thin-walled sheet has none inside).
 bool isDielectric(const Material& m) {
-    return m.isDielectric() && !m.thinGlass();
+    return m.boundsMedium();
 }
 
 // Beer-Lambert transmittance exp(-sigma_a t) of the innermost medium of `media` over a path
@@ -34,12 +34,12 @@ bool isDielectric(const Material& m) {
 Color mediumTransmittance(const Scene& scene, const MediumStack& media, double t) {
     if (media.size == 0) return Color(1.0);
     const int object = media.entries[static_cast<std::size_t>(media.size - 1)].object;
-    const GlassMaterial* glass = scene
-                                     .materials[static_cast<std::size_t>(
-                                         scene.objects[static_cast<std::size_t>(object)].material)]
-                                     .glass();
-    if (!glass || !glass->absorbs()) return Color(1.0);
-    return glm::exp(-glass->absorption() * t);
+    const Material& m = scene.materials[static_cast<std::size_t>(
+        scene.objects[static_cast<std::size_t>(object)].material)];
+    if (!m.boundsMedium()) return Color(1.0);
+    const Color absorption = m.mediumAbsorption();
+    if (!(maxComponent(absorption) > 0.0)) return Color(1.0);
+    return glm::exp(-absorption * t);
 }
 }  // namespace
 
@@ -107,7 +107,7 @@ MediumStack WhittedIntegrator::mediaAt(const Vec3& p) const {
     for (auto it = containing.rbegin(); it != containing.rend(); ++it) {
         const Material& m = scene_.materials[static_cast<std::size_t>(
             scene_.objects[static_cast<std::size_t>(*it)].material)];
-        media = media.entered(*it, m.glass()->ior);
+        media = media.entered(*it, m.mediumIor());
     }
     return media;
 }
@@ -264,8 +264,9 @@ Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoi
     const Bsdf bsdf = evalMaterial(material, point, shading_);
     Color L = emittedRadiance(material, point, shading_);
     if (std::holds_alternative<SmoothDielectricBsdf>(bsdf))
-        return L + dielectric(ray, hit, point, cornerHits ? &*cornerHits : nullptr, depth,
-                              throughput, media, context, probe);
+        return L + dielectric(ray, hit, point, smoothGlassLobe(bsdf),
+                              cornerHits ? &*cornerHits : nullptr, depth, throughput, media,
+                              context, probe);
 
     // Ambient and every light that is not shadowed (shading/direct_light.h).
     const ShadowOrigins origins(accel_, point, options_.terminatorFix);
@@ -284,6 +285,11 @@ Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoi
                 const Vec3 origin = origins(c);
                 return transmission(origin, c.sample.wi, origins.reach(c, origin), context, probe);
             });
+
+    // The glass lobe of transmitting pbr: w of what glass would refract and reflect.
+    if (const SmoothGlassLobe glass = smoothGlassLobe(bsdf); glass.glass)
+        L += dielectric(ray, hit, point, glass, cornerHits ? &*cornerHits : nullptr, depth,
+                        throughput, media, context, probe);
 
     // The ideal mirror: the local model's kr, or the Fresnel weight of a smooth pbr surface
     // (a rough one reflects only the direct light above: its lobe needs --mode mc).
@@ -324,6 +330,7 @@ Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, doubl
 
 WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
                                                                const SurfaceHit& hit,
+                                                               const Color& tint,
                                                                const MediumStack& media,
                                                                TraceContext& context) const {
     Interface out;
@@ -333,10 +340,10 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
     out.featureSize = hit.featureSize;
     // Crossing one face: into its object when the ray arrives against the outward normal.
     auto cross = [&](const SurfaceHit& face, bool first) {
-        const GlassMaterial& m = *scene_.materials[static_cast<std::size_t>(face.material)].glass();
-        out.transmittance *= m.tint;
+        const Material& m = scene_.materials[static_cast<std::size_t>(face.material)];
+        out.transmittance *= first ? tint : m.mediumTint();
         if (glm::dot(face.ng, ray.dir) < 0.0) {
-            out.beyond = out.beyond.entered(face.object, m.ior);
+            out.beyond = out.beyond.entered(face.object, m.mediumIor());
             if (out.beyond.size == MediumStack::kCapacity && media.size == MediumStack::kCapacity)
                 ++context.mediaOverflows;
         } else if (out.beyond.contains(face.object)) {
@@ -344,7 +351,7 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
         } else if (first) {
             // Leaving an object the path was not known to be in (its start was inside glass
             // that mediaAt could not see): the ray is in that glass now.
-            out.etaI = m.ior;
+            out.etaI = m.mediumIor();
         }
     };
     cross(hit, true);
@@ -377,20 +384,20 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
 
 template <typename Probe>
 Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
-                                    const ShadingPoint& point, const CornerHits* cornerHits,
-                                    int depth, const Color& throughput, const MediumStack& media,
+                                    const ShadingPoint& point, const SmoothGlassLobe& lobe,
+                                    const CornerHits* cornerHits, int depth,
+                                    const Color& throughput, const MediumStack& media,
                                     TraceContext& context, Probe& probe) const {
     if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
     const Vec3 wo = -ray.dir;
     const Vec3 sideNormal = point.sideNormal();
-    if (const Material& sheet = scene_.materials[static_cast<std::size_t>(hit.material)];
-        sheet.thinGlass()) {
+    if (lobe.glass->thin) {
         // A thin sheet (GlassMaterial::thinWalled): its two faces reflect thinSlabReflectance,
         // the rest goes straight on, tinted, in the same medium.
-        const DielectricSplit split = splitDielectric(point, wo, sheet.glass()->ior / media.ior());
-        const double R = split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
-        const Color weight = (1.0 - R) * materialColor(sheet, ColorSlot::Transmittance,
-                                                       sheet.glass()->tint, point, shading_);
+        const DielectricSplit split = splitDielectric(point, wo, lobe.glass->ior / media.ior());
+        const double R =
+            lobe.weight * (split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0);
+        const Color weight = (lobe.weight - R) * lobe.glass->tint;
         Color L(0.0);
         if (maxComponent(throughput * R) > scene_.limits.minContribution) {
             std::optional<PixelCorners> reflected;
@@ -405,13 +412,13 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
                                 probe);
         return L;
     }
-    const Interface face = crossInterface(ray, hit, media, context);
+    const Interface face = crossInterface(ray, hit, lobe.glass->tint, media, context);
     const double eta = face.etaT / face.etaI;
     Color L(0.0);
     if (eta == 1.0) {
         // Index-matched (an IOR-1 object, or a face inside a medium that outranks it): no
         // reflection, no bending, only the colour.
-        const Color weight = face.transmittance;
+        const Color weight = lobe.weight * face.transmittance;
         const Color passThroughput = throughput * weight;
         if (maxComponent(passThroughput) <= scene_.limits.minContribution) return L;
         return weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir, ray.corners),
@@ -420,7 +427,7 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     }
     // The shading normal bends both rays (materials/bsdf.h, splitDielectric).
     const DielectricSplit split = splitDielectric(point, wo, eta);
-    const double R = split.reflectance;
+    const double R = lobe.weight * split.reflectance;
     const Color reflectedThroughput = throughput * R;
     if (maxComponent(reflectedThroughput) > scene_.limits.minContribution) {
         std::optional<PixelCorners> reflected;
@@ -435,7 +442,7 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     }
     // Radiance crossing the interface scales by T / eta^2 (docs/numerics.md, "Radiance
     // across an interface").
-    const Color weight = face.transmittance * ((1.0 - R) / (eta * eta));
+    const Color weight = face.transmittance * ((lobe.weight - R) / (eta * eta));
     const Color refractedThroughput = throughput * weight;
     if (maxComponent(refractedThroughput) > scene_.limits.minContribution) {
         std::optional<PixelCorners> refracted;

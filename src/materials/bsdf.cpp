@@ -55,6 +55,101 @@ PbrBsdf pbrBsdf(const Material& material, const PbrMaterial& m, const ShadingPoi
     return b;
 }
 
+// Transmitting pbr at the point (PbrTransmissionBsdf), or plain pbr where the transmitted
+// share w = (1 - metallic) x transmission is 0 (bitwise the BSDF without transmission).
+Bsdf pbrWithTransmission(const Material& material, const PbrMaterial& m,
+                         const ShadingPoint& point, const ShadingContext& context) {
+    PbrBsdf pbr = pbrBsdf(material, m, point, context);
+    if (!m.transmits()) return pbr;
+    const double transmission = std::clamp(
+        materialScalar(material, ColorSlot::Transmission, m.transmission, point, context), 0.0,
+        1.0);
+    const double w = (1.0 - pbr.lobes.metallic) * transmission;
+    if (!(w > 0.0)) return pbr;
+    PbrTransmissionBsdf b;
+    b.transmission = w;
+    b.glass = {m.ior, context.outsideIor, pbr.lobes.baseColor, m.thinWalled};
+    // metallic' = metallic / (1 - w): the metal keeps its share metallic of the whole.
+    pbr.lobes.metallic = w < 1.0 ? std::clamp(pbr.lobes.metallic / (1.0 - w), 0.0, 1.0) : 0.0;
+    pbr.ambient *= 1.0 - w;
+    b.reflection = pbr;
+    // The glass lobe is rough where Monte Carlo draws rough lobes, the roughness is not
+    // effectively smooth and an interface is there (a solid of the outside's index is none).
+    const double alpha = pbr.lobes.alpha;
+    if (context.scope == BsdfScope::Full && !effectivelySmooth(alpha) &&
+        (m.thinWalled || m.ior != context.outsideIor))
+        b.alpha = alpha;
+    return b;
+}
+
+// The pbr BRDF's f cos in its frame (pbrFrame).
+Color evalPbrLobe(const PbrBsdf& b, const ShadingPoint& point, const Vec3& wo, const Vec3& wi) {
+    const Frame frame = pbrFrame(point, wo);
+    const Vec3 wiLocal = frame.toLocal(wi);
+    return evalPbr(b.lobes, frame.toLocal(wo), wiLocal) * std::max(0.0, wiLocal.z);
+}
+
+double pdfPbrLobe(const PbrBsdf& b, const ShadingPoint& point, const Vec3& wo, const Vec3& wi) {
+    const Frame frame = pbrFrame(point, wo);
+    return pdfPbr(b.lobes, frame.toLocal(wo), frame.toLocal(wi));
+}
+
+// The rough glass lobe of transmitting pbr: f (no cosine, no tint) and pdf in the frame of
+// the outward shading normal, solid or thin-walled.
+double evalRoughGlassLobe(const PbrTransmissionBsdf& b, const Vec3& wo, const Vec3& wi) {
+    const SmoothDielectricBsdf& g = b.glass;
+    if (g.thin) return evalRoughThinDielectric({b.alpha, g.ior / g.outsideIor}, wo, wi);
+    return evalRoughDielectric({b.alpha, g.ior, g.outsideIor}, wo, wi);
+}
+double pdfRoughGlassLobe(const PbrTransmissionBsdf& b, const Vec3& wo, const Vec3& wi) {
+    const SmoothDielectricBsdf& g = b.glass;
+    if (g.thin) return pdfRoughThinDielectric({b.alpha, g.ior / g.outsideIor}, wo, wi);
+    return pdfRoughDielectric({b.alpha, g.ior, g.outsideIor}, wo, wi);
+}
+std::optional<BsdfSample> sampleRoughGlassLobe(const PbrTransmissionBsdf& b, const Vec3& wo,
+                                               double uc, const Vec2& u) {
+    const SmoothDielectricBsdf& g = b.glass;
+    if (g.thin) return sampleRoughThinDielectric({b.alpha, g.ior / g.outsideIor}, wo, uc, u);
+    return sampleRoughDielectric({b.alpha, g.ior, g.outsideIor}, wo, uc, u);
+}
+
+// One sample of smooth glass, solid or thin, with the random number u: reflected with the
+// Fresnel reflectance (of the slab, when thin), else refracted or passed straight on.
+void sampleSmoothDielectric(const SmoothDielectricBsdf& b, const ShadingPoint& point,
+                            const Vec3& wo, double u, BsdfScatter& out) {
+    out.status = ScatterStatus::Scattered;
+    out.delta = true;
+    if (b.thin) {
+        // A thin sheet: the outside on both sides; reflected by both faces together, or
+        // straight on (thinSlabReflectance).
+        const DielectricSplit split = splitDielectric(point, wo, b.ior / b.outsideIor);
+        const double R = split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
+        if (u < R) {
+            out.wi = split.reflected;
+            out.weight = Color(1.0);
+        } else {
+            out.wi = -wo;
+            out.weight = b.tint;
+            out.transmission = true;
+            out.etaRelative = 1.0;
+        }
+        return;
+    }
+    const double eta = point.front ? b.ior / b.outsideIor : b.outsideIor / b.ior;
+    const DielectricSplit split = splitDielectric(point, wo, eta);
+    if (u < split.reflectance || !split.transmitted) {
+        out.wi = split.reflected;
+        out.weight = Color(1.0);  // F / R
+    } else {
+        // Radiance crossing the interface scales by 1 / eta^2 (docs/numerics.md, "Radiance
+        // across an interface"); the Fresnel weight T / (1 - R) is 1.
+        out.wi = *split.transmitted;
+        out.weight = b.tint / (eta * eta);
+        out.transmission = true;
+        out.etaRelative = eta;
+    }
+}
+
 }  // namespace
 
 Frame pbrFrame(const ShadingPoint& point, const Vec3& wo) {
@@ -89,7 +184,7 @@ Bsdf evalMaterialAt(const Material& material, const ShadingPoint& point,
         return materialColor(material, slot, constant, point, context);
     };
     if (const auto* pbr = material.as<PbrMaterial>())
-        return pbrBsdf(material, *pbr, point, context);
+        return pbrWithTransmission(material, *pbr, point, context);
     LocalTerms local = material.local;
     if (material.textured()) {
         local.ka = color(ColorSlot::Ka, local.ka);
@@ -121,7 +216,7 @@ Bsdf evalMaterialAt(const Material& material, const ShadingPoint& point,
                                   color(ColorSlot::Reflectance, m.reflectedFraction)};
                           },
                           [&](const PbrMaterial& m) -> Bsdf {  // returned above
-                              return pbrBsdf(material, m, point, context);
+                              return pbrWithTransmission(material, m, point, context);
                           },
                       },
                       material.kind);
@@ -156,10 +251,18 @@ Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Ve
                            (kInvPi * std::abs(wiLocal.z));
                 });
             },
-            [&](const PbrBsdf& b) -> Color {
-                const Frame frame = pbrFrame(point, wo);
-                const Vec3 wiLocal = frame.toLocal(wi);
-                return evalPbr(b.lobes, frame.toLocal(wo), wiLocal) * std::max(0.0, wiLocal.z);
+            [&](const PbrBsdf& b) -> Color { return evalPbrLobe(b, point, wo, wi); },
+            [&](const PbrTransmissionBsdf& b) -> Color {
+                // The mixture (1 - w) pbr + w glass; the smooth glass lobe is a delta (0 here).
+                const double w = b.transmission;
+                Color f(0.0);
+                if (w < 1.0) f = (1.0 - w) * evalPbrLobe(b.reflection, point, wo, wi);
+                if (b.rough())
+                    f += w * inFrame([&](const Vec3& woLocal, const Vec3& wiLocal, bool transmits) {
+                        return (transmits ? b.glass.tint : Color(1.0)) *
+                               (evalRoughGlassLobe(b, woLocal, wiLocal) * std::abs(wiLocal.z));
+                    });
+                return f;
             },
         },
         bsdf);
@@ -180,9 +283,17 @@ double pdfBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, cons
                               return pdfDiffuseTransmission(normalisedLobes(b), frame.toLocal(wo),
                                                             frame.toLocal(wi));
                           },
-                          [&](const PbrBsdf& b) {
-                              const Frame pbr = pbrFrame(point, wo);
-                              return pdfPbr(b.lobes, pbr.toLocal(wo), pbr.toLocal(wi));
+                          [&](const PbrBsdf& b) { return pdfPbrLobe(b, point, wo, wi); },
+                          [&](const PbrTransmissionBsdf& b) {
+                              // The lobe choice (probability w of the glass) times each
+                              // lobe's density; the smooth glass lobe has none.
+                              const double w = b.transmission;
+                              double pdf = 0.0;
+                              if (w < 1.0) pdf = (1.0 - w) * pdfPbrLobe(b.reflection, point, wo, wi);
+                              if (b.rough())
+                                  pdf += w * pdfRoughGlassLobe(b, frame.toLocal(wo),
+                                                               frame.toLocal(wi));
+                              return pdf;
                           },
                       },
                       bsdf);
@@ -229,6 +340,25 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
         out.etaRelative = sample->etaRelative;
         return true;
     };
+    // A sample of the pbr BRDF in its frame, kept only above the face; false when lost.
+    auto samplePbrLobe = [&](const PbrBsdf& b, double uc, const Vec2& u) {
+        const Frame frame = pbrFrame(point, wo);
+        const auto sample = samplePbr(b.lobes, frame.toLocal(wo), uc, u);
+        if (!sample) {
+            out.status = ScatterStatus::Lost;
+            return false;
+        }
+        out.wi = frame.toWorld(sample->wi);
+        if (!outward(out.wi, point.sideNormal())) {
+            out.status = ScatterStatus::Lost;  // the shading frame sent it below the face
+            return false;
+        }
+        out.status = ScatterStatus::Scattered;
+        out.weight = sample->weight;
+        out.pdf = sample->pdf;
+        out.delta = sample->delta;
+        return true;
+    };
     std::visit(
         Overloaded{
             [&](const PhongBsdf& b) {
@@ -239,40 +369,7 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
                 out.delta = true;
             },
             [&](const SmoothDielectricBsdf& b) {
-                if (b.thin) {
-                    // A thin sheet: the outside on both sides; reflected by both faces
-                    // together, or straight on (thinSlabReflectance).
-                    const DielectricSplit split = splitDielectric(point, wo, b.ior / b.outsideIor);
-                    out.status = ScatterStatus::Scattered;
-                    out.delta = true;
-                    const double R =
-                        split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
-                    if (stream.next() < R) {
-                        out.wi = split.reflected;
-                        out.weight = Color(1.0);
-                    } else {
-                        out.wi = -wo;
-                        out.weight = b.tint;
-                        out.transmission = true;
-                        out.etaRelative = 1.0;
-                    }
-                    return;
-                }
-                const double eta = point.front ? b.ior / b.outsideIor : b.outsideIor / b.ior;
-                const DielectricSplit split = splitDielectric(point, wo, eta);
-                out.status = ScatterStatus::Scattered;
-                out.delta = true;
-                if (stream.next() < split.reflectance || !split.transmitted) {
-                    out.wi = split.reflected;
-                    out.weight = Color(1.0);  // F / R
-                } else {
-                    // Radiance crossing the interface scales by 1 / eta^2 (docs/numerics.md,
-                    // "Radiance across an interface"); the Fresnel weight T / (1 - R) is 1.
-                    out.wi = *split.transmitted;
-                    out.weight = b.tint / (eta * eta);
-                    out.transmission = true;
-                    out.etaRelative = eta;
-                }
+                sampleSmoothDielectric(b, point, wo, stream.next(), out);
             },
             [&](const RoughDielectricBsdf& b) {
                 const Frame frame = Frame::fromNormal(point.ns);  // ns is on ng's side
@@ -296,23 +393,36 @@ BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& 
                              bumpShadowing(point, out.wi);
             },
             [&](const PbrBsdf& b) {
-                const Frame frame = pbrFrame(point, wo);
                 const double uc = stream.next();
                 const Vec2 u{stream.next(), stream.next()};  // braces: left to right
-                const auto sample = samplePbr(b.lobes, frame.toLocal(wo), uc, u);
-                if (!sample) {
+                samplePbrLobe(b, uc, u);
+            },
+            [&](const PbrTransmissionBsdf& b) {
+                // The glass lobe with probability w, the pbr BRDF otherwise: uc picks the lobe
+                // and, rescaled to [0, 1), makes that lobe's own choice.
+                const double uc = stream.next();
+                const Vec2 u{stream.next(), stream.next()};  // braces: left to right
+                const double w = b.transmission;
+                if (uc < w) {
+                    if (!b.rough()) {
+                        // A delta lobe: chosen with probability w, weighing w: the glass's weight.
+                        sampleSmoothDielectric(b.glass, point, wo, uc / w, out);
+                        return;
+                    }
+                    const Frame frame = Frame::fromNormal(point.ns);  // ns is on ng's side
+                    if (!fromFrame(frame, sampleRoughGlassLobe(b, frame.toLocal(wo), uc / w, u)))
+                        return;
+                } else if (!samplePbrLobe(b.reflection, (uc - w) / (1.0 - w), u) || out.delta) {
+                    return;  // lost, or the pbr mirror: F / p_s, the choice (1 - w) cancels
+                }
+                // A direction of a non-delta lobe: the mixture's f cos over its pdf.
+                out.pdf = pdfBsdf(bsdf, point, wo, out.wi);
+                const Color f = evalBsdf(bsdf, point, wo, out.wi);
+                if (!(out.pdf > 0.0) || !std::isfinite(out.pdf)) {
                     out.status = ScatterStatus::Lost;
                     return;
                 }
-                out.wi = frame.toWorld(sample->wi);
-                if (!outward(out.wi, point.sideNormal())) {
-                    out.status = ScatterStatus::Lost;  // the shading frame sent it below the face
-                    return;
-                }
-                out.status = ScatterStatus::Scattered;
-                out.weight = sample->weight;
-                out.pdf = sample->pdf;
-                out.delta = sample->delta;
+                out.weight = f / out.pdf;
             },
         },
         bsdf);

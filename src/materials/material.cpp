@@ -2,9 +2,13 @@
 
 namespace snell {
 
-Color GlassMaterial::absorption() const {
+Color absorptionCoefficient(const Color& attenuationColor, double attenuationDistance) {
     if (!(attenuationDistance < std::numeric_limits<double>::infinity())) return Color(0.0);
     return -glm::log(glm::max(attenuationColor, 1e-300)) / attenuationDistance;
+}
+
+Color GlassMaterial::absorption() const {
+    return absorptionCoefficient(attenuationColor, attenuationDistance);
 }
 
 Material makeMaterial(MaterialKind kind) {

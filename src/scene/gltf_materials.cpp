@@ -355,89 +355,33 @@ Material MaterialReader::convert(int index) {
         return m;
     }
 
-    // KHR_materials_transmission onto snell's glass (docs/gltf.md, "Transmission"): the
-    // transmitted light is tinted by the base colour and scaled by the transmission
-    // (factor x texture R); the (1 - transmission) diffuse part of the glTF model is not
-    // drawn, and neither is the metallic part.
-    const double roughness = p->roughness;
-    const Color base = p->baseColor;
-    GlassMaterial glass;
-    glass.ior = ior;
-    glass.tint = base * transmission;
-    if (volume) {
-        const double thickness = number(volume, "thicknessFactor", 0.0);
+    // KHR_materials_transmission: the pbr material's transmitted fraction (factor x texture R),
+    // drawn as the specification's mixture of the pbr BRDF and a glass lobe of the material's
+    // roughness, tinted by the base colour (materials/bsdf.h, PbrTransmissionBsdf;
+    // docs/gltf.md, "Transmission").
+    p->transmission = transmission;
+    slot(ColorSlot::Transmission, transmissionTexture, TextureColorspace::Linear, 0);
+    // Without KHR_materials_volume, or with thicknessFactor 0, the surface is thin-walled
+    // (KHR_materials_volume, "Overview"); else it bounds a solid of index ior.
+    p->thinWalled = true;
+    if (volume && number(volume, "thicknessFactor", 0.0) > 0.0) {
+        p->thinWalled = false;
         const double distance =
             number(volume, "attenuationDistance", std::numeric_limits<double>::infinity());
         const Color attenuation = color3(volume, "attenuationColor", Color(1.0));
-        if (thickness > 0.0) {
-            if (!(distance > 0.0))
-                warn("material \"" + label + "\": attenuationDistance " + num(distance) +
-                     " must be > 0, no absorption");
-            else if (glm::any(glm::lessThanEqual(attenuation, Color(0.0))) ||
-                     glm::any(glm::greaterThan(attenuation, Color(1.0))))
-                warn("material \"" + label +
-                     "\": attenuationColor channels must lie in (0, 1], no absorption");
-            else {
-                glass.attenuationColor = attenuation;
-                glass.attenuationDistance = distance;
-            }
-        } else {
-            glass.thinWalled = true;  // thicknessFactor 0: thin-walled (the extension)
-        }
-    } else {
-        glass.thinWalled = true;  // no volume: thin-walled (KHR_materials_volume, "Overview")
-    }
-    // snell's thin sheet is smooth (GlassMaterial::thinWalled).
-    if (glass.thinWalled && roughness > 0.0)
-        warn("material \"" + label +
-             "\": thin-walled transmission (no KHR_materials_volume"
-             " or thicknessFactor 0) with roughnessFactor " +
-             num(roughness) +
-             ": snell's thin sheet is smooth, its transmission is drawn unblurred");
-    const MaterialKind kind = roughness > 0.0 && !glass.thinWalled
-                                  ? MaterialKind(RoughGlassMaterial{glass, roughness})
-                                  : MaterialKind(glass);
-    Material out = makeMaterial(kind);
-    out.name = label;
-    out.doubleSided = m.doubleSided;
-    out.emission = m.emission;
-    out.textures = Material::noTextures();
-    out.textures[static_cast<std::size_t>(ColorSlot::Emission)] = m.texture(ColorSlot::Emission);
-    out.opacity = m.opacity;
-    out.opacityTexture = m.opacityTexture;
-    out.opacityCutoff = m.opacityCutoff;
-    // Base colour x transmission texture (R) tint the transmitted light.
-    if (transmissionTexture.index >= 0) {
-        const int t = addTexture(transmissionTexture, where + ".transmissionTexture",
-                                 TextureColorspace::Linear, 0);
-        out.textures[static_cast<std::size_t>(ColorSlot::Transmittance)] = t;
-        if (m.texture(ColorSlot::BaseColor) >= 0)
+        if (!(distance > 0.0))
+            warn("material \"" + label + "\": attenuationDistance " + num(distance) +
+                 " must be > 0, no absorption");
+        else if (glm::any(glm::lessThanEqual(attenuation, Color(0.0))) ||
+                 glm::any(glm::greaterThan(attenuation, Color(1.0))))
             warn("material \"" + label +
-                 "\": baseColorTexture and transmissionTexture both tint the glass; snell uses "
-                 "the transmissionTexture only (one texture per key)");
-    } else {
-        out.textures[static_cast<std::size_t>(ColorSlot::Transmittance)] =
-            m.texture(ColorSlot::BaseColor);
+                 "\": attenuationColor channels must lie in (0, 1], no absorption");
+        else {
+            p->attenuationColor = attenuation;
+            p->attenuationDistance = distance;
+        }
     }
-    // The rasterizer draws glass by its local terms: a modest Phong lobe, no diffuse.
-    out.local.ks = 0.2 * (1.0 - roughness);
-    const double alpha = roughness * roughness;
-    out.local.exponent =
-        alpha > 0.0 ? std::clamp(2.0 / (alpha * alpha) - 2.0, 1.0, 10000.0) : 10000.0;
-    if (transmission < 1.0 || transmissionTexture.index >= 0)
-        warn("material \"" + label + "\": transmission " + num(transmission) +
-             (transmissionTexture.index >= 0 ? " x transmissionTexture" : "") +
-             " rendered as glass transmitting that fraction; the remaining diffuse reflection "
-             "of the glTF model is not drawn");
-    if (p->metallic > 0.0)
-        warn("material \"" + label + "\": metallicFactor " + num(p->metallic) +
-             " of a transmissive material ignored (rendered as glass)");
-    if (m.texture(ColorSlot::Metallic) >= 0 || m.texture(ColorSlot::Occlusion) >= 0)
-        warn("material \"" + label +
-             "\": metallicRoughnessTexture and occlusionTexture of a transmissive material "
-             "ignored (glass with roughnessFactor " +
-             num(roughness) + ")");
-    return out;
+    return m;
 }
 
 }  // namespace snell::gltf

@@ -19,6 +19,12 @@ std::vector<bool> materialsInUse(const Scene& scene) {
 
 // A pbr material whose specular lobe may be an ideal mirror somewhere (materials/pbr.h): its
 // roughness is effectively smooth, or a texture may make it so.
+// Transmitting pbr (KHR_materials_transmission): its glass lobe needs rays.
+bool pbrTransmits(const Material& m) {
+    const auto* pbr = m.as<PbrMaterial>();
+    return pbr && pbr->transmits();
+}
+
 bool pbrMirror(const Material& m) {
     const auto* pbr = m.as<PbrMaterial>();
     return pbr && (effectivelySmooth(roughnessToAlpha(pbr->roughness)) ||
@@ -118,6 +124,12 @@ std::vector<std::string> rendererLimitations(const Scene& scene, Renderer render
                     notes.push_back(name +
                                     " is a mirror (kr > 0): mirror recursion needs rays, so the "
                                     "rasterizer draws only its local Ka, Kd, Ks terms");
+                } else if (pbrTransmits(m)) {
+                    notes.push_back(name +
+                                    " is transmitting pbr: its glass lobe (refraction and "
+                                    "Fresnel reflection) needs rays, so the rasterizer draws "
+                                    "only the direct light of the rest, (1 - metallic) (1 - "
+                                    "transmission) diffuse and the metal, and nothing behind it");
                 } else if (pbrMirror(m)) {
                     notes.push_back(name +
                                     " is smooth pbr: its mirror reflection needs rays, so the "
@@ -134,6 +146,11 @@ std::vector<std::string> rendererLimitations(const Scene& scene, Renderer render
                                     " is diffuse transmission (milk glass): the Whitted tracer "
                                     "draws the direct light it reflects and transmits, not the "
                                     "light of other surfaces seen through it (needs --mode mc)");
+                else if (pbrTransmits(m) && !pbrMirror(m))
+                    notes.push_back(name +
+                                    " is rough transmitting pbr: the Whitted tracer draws its "
+                                    "glass lobe as smooth glass and, of the rest, the direct "
+                                    "light it reflects (the microfacet spread needs --mode mc)");
                 else if (m.type() == MaterialType::Pbr && !pbrMirror(m))
                     notes.push_back(name +
                                     " is rough pbr: the Whitted tracer draws the direct light it "
@@ -179,7 +196,7 @@ Plan makePlan(const Scene& scene) {
         if (!materialUsed[i]) continue;
         const Material& m = scene.materials[i];
         anyMirror |= maxComponent(m.mirror()) > 0.0 || pbrMirror(m);
-        anyGlass |= m.isDielectric();
+        anyGlass |= m.isDielectric() || pbrTransmits(m);
         plan.monteCarlo |=
             m.type() == MaterialType::RoughGlass || m.type() == MaterialType::DiffuseTransmission;
         plan.emission |= maxComponent(m.emission) > 0.0;
@@ -228,7 +245,7 @@ Plan makePlan(const Scene& scene) {
     plan.refraction = geometry && anyGlass && recursion;
     plan.stages.push_back({"refraction", plan.refraction,
                            plan.refraction
-                               ? "a material is glass (Snell + Fresnel)"
+                               ? "a material is glass or transmitting pbr (Snell + Fresnel)"
                                : (!anyGlass ? "no glass material in use" : "max_depth = 0")});
     plan.stages.push_back(
         {"emission", plan.emission, plan.emission ? "a material emits" : "no emitting material"});
@@ -324,6 +341,8 @@ void printPlan(std::ostream& os, const Scene& scene, const Plan& plan) {
         if (const auto* p = m.as<PbrMaterial>())
             os << "pbr, base colour " << p->baseColor << ", metallic " << p->metallic
                << ", roughness " << p->roughness << ", ior " << p->ior;
+        if (const auto* p = m.as<PbrMaterial>(); p && p->transmits())
+            os << ", transmission " << p->transmission << (p->thinWalled ? " (thin-walled)" : "");
         os << ", kd " << m.local.kd << ", ks " << m.local.ks << ", n " << m.local.exponent
            << ", kr " << m.mirror();
         if (m.relief.method != ReliefMethod::None)

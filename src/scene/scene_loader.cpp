@@ -272,7 +272,7 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
     only("kr", type == MaterialType::Opaque, "\"opaque\" (glass reflects by Fresnel)");
     only("ior", m.isDielectric() || pbr, "\"glass\", \"rough_glass\" or \"pbr\"");
     only("roughness", type == MaterialType::RoughGlass || pbr, "\"rough_glass\" or \"pbr\"");
-    for (const char* key : {"base_color", "metallic"}) only(key, pbr, "\"pbr\"");
+    for (const char* key : {"base_color", "metallic", "transmission"}) only(key, pbr, "\"pbr\"");
     if (auto* p = m.as<PbrMaterial>()) {
         if (r.has("ka") && r.raw("ka").is_object())
             r.failAt("ka", "the ambient fraction of a pbr material is a colour, not a texture");
@@ -284,14 +284,25 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
                                        "a roughness (GGX alpha = roughness^2)", 1,
                                        ColorSlot::Roughness, m, textures);
         p->ior = r.number("ior", p->ior, 1.0, 100.0, "an index of refraction");
+        // KHR_materials_transmission: a number, or a texture whose red channel multiplies 1.
+        p->transmission = readScalarParam(r, "transmission", p->transmission, 0.0, 1.0,
+                                          "a transmitted fraction in [0, 1]", 0,
+                                          ColorSlot::Transmission, m, textures);
+        for (const char* key : {"thin_walled", "attenuation_color", "attenuation_distance"})
+            if (r.has(key) && !p->transmits())
+                r.failAt(key, std::string("\"") + key +
+                                  "\" needs a \"transmission\" greater than 0 (an opaque pbr "
+                                  "surface has no inside)");
     }
     only("reflectance", type == MaterialType::DiffuseTransmission, "\"diffuse_transmission\"");
     only("shadow_transmission", m.isDielectric(), "\"glass\" or \"rough_glass\"");
-    only("thin_walled", type == MaterialType::Glass, "\"glass\" (a thin sheet is smooth)");
+    only("thin_walled", type == MaterialType::Glass || pbr,
+         "\"glass\" or \"pbr\" (a thin sheet of rough_glass is pbr with transmission)");
     for (const char* key : {"attenuation_color", "attenuation_distance"})
-        only(key, m.isDielectric(), "\"glass\" or \"rough_glass\"");
-    only("transmittance", type != MaterialType::Opaque,
-         "\"glass\", \"rough_glass\" or \"diffuse_transmission\"");
+        only(key, m.isDielectric() || pbr, "\"glass\", \"rough_glass\" or \"pbr\"");
+    only("transmittance", type != MaterialType::Opaque && !pbr,
+         "\"glass\", \"rough_glass\" or \"diffuse_transmission\" (pbr's transmitted light "
+         "is tinted by its base_color)");
     if (auto* opaque = m.as<OpaqueMaterial>())
         opaque->kr = color("kr", opaque->kr, 1.0, ColorSlot::Kr);
     GlassMaterial* glass = m.as<GlassMaterial>();
@@ -300,23 +311,29 @@ Material readMaterial(ObjectReader r, const std::string& name, bool shadowTransm
                                     "a roughness (GGX alpha = roughness^2)");
         glass = rough;
     }
+    // Thin or solid, and Beer-Lambert absorption inside (KHR_materials_volume's parameters):
+    // glass's and transmitting pbr's.
+    auto readVolume = [&](bool& thinWalled, Color& attenuationColor, double& attenuationDistance) {
+        thinWalled = r.boolean("thin_walled", thinWalled);
+        if (thinWalled && (r.has("attenuation_color") || r.has("attenuation_distance")))
+            r.failAt("thin_walled",
+                     "a thin-walled surface has no inside to absorb light in "
+                     "(attenuation_color, attenuation_distance)");
+        attenuationColor = r.color("attenuation_color", attenuationColor, 1.0);
+        if (glm::any(glm::lessThanEqual(attenuationColor, Color(0.0))))
+            r.failAt("attenuation_color", "attenuation colour channels must lie in (0, 1]");
+        if (r.has("attenuation_distance"))
+            attenuationDistance =
+                r.number("attenuation_distance", 1.0, 0.0, kHuge, "a distance in metres > 0", true);
+    };
     if (glass) {
         glass->ior = r.number("ior", glass->ior, 1.0, 100.0, "an index of refraction");
         glass->tint = color("transmittance", glass->tint, 1.0, ColorSlot::Transmittance);
         glass->shadowTransmission = r.boolean("shadow_transmission", shadowTransmissionDefault);
-        glass->thinWalled = r.boolean("thin_walled", glass->thinWalled);
-        if (glass->thinWalled && (r.has("attenuation_color") || r.has("attenuation_distance")))
-            r.failAt("thin_walled",
-                     "a thin-walled glass has no inside to absorb light in "
-                     "(attenuation_color, attenuation_distance)");
-        // Beer-Lambert absorption inside (KHR_materials_volume's parameters).
-        glass->attenuationColor = r.color("attenuation_color", glass->attenuationColor, 1.0);
-        if (glm::any(glm::lessThanEqual(glass->attenuationColor, Color(0.0))))
-            r.failAt("attenuation_color", "attenuation colour channels must lie in (0, 1]");
-        if (r.has("attenuation_distance"))
-            glass->attenuationDistance =
-                r.number("attenuation_distance", 1.0, 0.0, kHuge, "a distance in metres > 0", true);
+        readVolume(glass->thinWalled, glass->attenuationColor, glass->attenuationDistance);
     }
+    if (auto* p = m.as<PbrMaterial>(); p && p->transmits())
+        readVolume(p->thinWalled, p->attenuationColor, p->attenuationDistance);
     if (r.has("relief"))
         m.relief =
             json_detail::readRelief(ObjectReader(r.context(), r.raw("relief"), r.pathOf("relief")),

@@ -117,15 +117,18 @@ class WhittedIntegrator {
                 const Color& throughput, const MediumStack& media, TraceContext& context,
                 Probe& probe) const;
     Color escaped(const Ray& ray) const;
+    // The rays of a smooth glass lobe (all of glass, w of transmitting pbr), times its weight.
     template <typename Probe>
     Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
-                     const CornerHits* cornerHits, int depth, const Color& throughput,
-                     const MediumStack& media, TraceContext& context, Probe& probe) const;
+                     const SmoothGlassLobe& lobe, const CornerHits* cornerHits, int depth,
+                     const Color& throughput, const MediumStack& media, TraceContext& context,
+                     Probe& probe) const;
     template <typename Probe>
     Color transmission(const Vec3& origin, const Vec3& dir, double distance, TraceContext& context,
                        Probe& probe) const;
-    Interface crossInterface(const Ray& ray, const SurfaceHit& hit, const MediumStack& media,
-                             TraceContext& context) const;
+    // `tint`: the hit face's, at the point; merged coincident faces tint by their constant.
+    Interface crossInterface(const Ray& ray, const SurfaceHit& hit, const Color& tint,
+                             const MediumStack& media, TraceContext& context) const;
     bool isSelfHit(const Ray& ray, const SurfaceHit& hit) const;
 
     const Scene& scene_;

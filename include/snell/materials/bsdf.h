@@ -17,7 +17,9 @@
 #include "snell/materials/material.h"
 #include "snell/materials/pbr.h"
 #include "snell/materials/reflection_model.h"
+#include "snell/materials/fresnel.h"
 #include "snell/materials/rough_dielectric.h"
+#include "snell/materials/rough_thin_dielectric.h"
 #include "snell/sampling/rng.h"
 #include "snell/shading/relief.h"
 #include "snell/shading/shading_point.h"
@@ -43,13 +45,6 @@ struct SmoothDielectricBsdf {
     bool thin = false;  // GlassMaterial::thinWalled: transmitted light goes straight on
 };
 
-// The reflectance of a thin slab whose faces each reflect R, its inter-reflections summed
-// incoherently: R + (1 - R)^2 R / (1 - R^2) = 2R / (1 + R) (Pharr, Jakob and Humphreys,
-// "Physically Based Rendering", 4th ed., section 9.5.3, the thin dielectric); the rest, less
-// the tint, passes straight through.
-inline double thinSlabReflectance(double R) {
-    return R < 1.0 ? 2.0 * R / (1.0 + R) : 1.0;
-}
 
 // A GGX microfacet interface (materials/rough_dielectric.h); refracted light is tinted.
 struct RoughDielectricBsdf {
@@ -72,8 +67,27 @@ struct PbrBsdf {
     Color ambient{0.0};  // reflectance of the ambient light: ka x base colour x occlusion
 };
 
+// glTF's metallic-roughness material with KHR_materials_transmission, as the specification
+// writes it: dielectric = fresnel_mix(specular_brdf, mix(diffuse_brdf, specular_btdf x
+// baseColor, transmission)), material = mix(dielectric, metal, metallic). That is the mixture
+//     (1 - w) pbr(metallic') + w glass,   w = (1 - metallic) transmission,
+//     metallic' = metallic / (1 - w)
+// ((1 - w)(1 - metallic') = (1 - metallic)(1 - transmission): the diffuse part's share; the
+// metal keeps metallic), with `glass` a dielectric interface whose transmitted light is
+// tinted by the base colour (docs/bsdfs.md, "Transmitting pbr"). The glass lobe is smooth
+// (delta) below effectivelySmooth roughness and in the scopes without rough lobes, else
+// GGX; solid (RoughDielectric, the medium inside) or thin-walled (RoughThinDielectric).
+// Monte Carlo picks the glass lobe with probability w; eval and pdf are the mixture's.
+struct PbrTransmissionBsdf {
+    PbrBsdf reflection;        // metallic' in its lobes; ambient already times 1 - w
+    double transmission = 0.0;  // w, in (0, 1]
+    SmoothDielectricBsdf glass;  // ior, outside index, tint (base colour), thin
+    double alpha = 0.0;          // the glass lobe's GGX alpha; 0: smooth
+    bool rough() const { return alpha > 0.0; }
+};
+
 using Bsdf = std::variant<PhongBsdf, SmoothDielectricBsdf, RoughDielectricBsdf,
-                          DiffuseTransmissionBsdf, PbrBsdf>;
+                          DiffuseTransmissionBsdf, PbrBsdf, PbrTransmissionBsdf>;
 
 // What a renderer can trace decides what a material becomes (the plan reports it).
 enum class BsdfScope {
@@ -154,15 +168,19 @@ inline double materialScalar(const Material& material, ColorSlot slot, double co
 inline Color ambientReflectance(const Bsdf& bsdf) {
     if (const auto* phong = std::get_if<PhongBsdf>(&bsdf)) return phong->local.ka;
     if (const auto* pbr = std::get_if<PbrBsdf>(&bsdf)) return pbr->ambient;
+    if (const auto* t = std::get_if<PbrTransmissionBsdf>(&bsdf)) return t->reflection.ambient;
     return Color(0.0);
 }
 
 // Whether evalBsdf can be non-zero (some lobe is not a delta), and whether light arriving
 // from the far side of the surface can reach wo through it.
 inline bool hasNonDeltaLobes(const Bsdf& bsdf) {
+    if (const auto* t = std::get_if<PbrTransmissionBsdf>(&bsdf))
+        return t->transmission < 1.0 || t->rough();
     return !std::holds_alternative<SmoothDielectricBsdf>(bsdf);
 }
 inline bool transmitsDiffusely(const Bsdf& bsdf) {
+    if (const auto* t = std::get_if<PbrTransmissionBsdf>(&bsdf)) return t->rough();
     return std::holds_alternative<RoughDielectricBsdf>(bsdf) ||
            std::holds_alternative<DiffuseTransmissionBsdf>(bsdf);
 }
@@ -171,18 +189,35 @@ inline bool transmitsDiffusely(const Bsdf& bsdf) {
 Frame pbrFrame(const ShadingPoint& point, const Vec3& wo);
 
 // The reflectance of the ideal mirror lobe toward mirrorDirection(point, wo): the local
-// model's kr, or the Fresnel reflectance F(wo.n) of a smooth pbr surface; 0 for the others
-// (glass reflects through splitDielectric).
+// model's kr, or the Fresnel reflectance F(wo.n) of a smooth pbr surface (times 1 - w for
+// transmitting pbr); 0 for the others (glass, and the glass lobe of transmitting pbr,
+// reflect through splitDielectric).
 Color pbrBsdfMirrorReflectance(const PbrBsdf& bsdf, const ShadingPoint& point, const Vec3& wo);
 // Inline for the local model (every Whitted hit asks); pbr out of line.
 inline Color mirrorReflectance(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo) {
     if (const auto* phong = std::get_if<PhongBsdf>(&bsdf)) return phong->kr;
     if (const auto* pbr = std::get_if<PbrBsdf>(&bsdf))
         return pbrBsdfMirrorReflectance(*pbr, point, wo);
+    if (const auto* t = std::get_if<PbrTransmissionBsdf>(&bsdf))
+        return (1.0 - t->transmission) * pbrBsdfMirrorReflectance(t->reflection, point, wo);
     return Color(0.0);
 }
 
-// The lobes of the rough and diffuse transmitters and of pbr (out of line; evalBsdf calls it).
+// The smooth glass lobe that a ray tracer follows with rays (Whitted) and its weight: all of
+// SmoothDielectricBsdf, or w of transmitting pbr whose glass lobe is smooth; else null.
+struct SmoothGlassLobe {
+    const SmoothDielectricBsdf* glass = nullptr;
+    double weight = 0.0;
+};
+inline SmoothGlassLobe smoothGlassLobe(const Bsdf& bsdf) {
+    if (const auto* g = std::get_if<SmoothDielectricBsdf>(&bsdf)) return {g, 1.0};
+    if (const auto* t = std::get_if<PbrTransmissionBsdf>(&bsdf); t && !t->rough())
+        return {&t->glass, t->transmission};
+    return {};
+}
+
+// The lobes of the rough and diffuse transmitters and of pbr, transmitting or not (out of
+// line; evalBsdf calls it).
 Color evalTransmittingBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
                            const Vec3& wi);
 
@@ -236,7 +271,8 @@ struct BsdfScatter {
 };
 
 // Samples a scattered direction; random numbers come from `stream` in a fixed order
-// (none for the local model, one for smooth glass, three for the rough and diffuse lobes).
+// (none for the local model, one for smooth glass, three for the rough and diffuse lobes,
+// pbr and transmitting pbr).
 BsdfScatter sampleBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo,
                        SampleStream& stream);
 

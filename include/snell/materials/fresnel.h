@@ -31,4 +31,12 @@ double fresnelTransmittance(double cosThetaI, double eta);
 // Incident, refracted, reflected directions and n lie in one plane (Snell's law).
 std::optional<Vec3> refract(const Vec3& wi, const Vec3& n, double eta);
 
+// The reflectance of a thin slab whose faces each reflect R, its inter-reflections summed
+// incoherently: R + (1 - R)^2 R / (1 - R^2) = 2R / (1 + R) (Pharr, Jakob and Humphreys,
+// "Physically Based Rendering", 4th ed., section 9.5.3, the thin dielectric); the rest, less
+// the tint, passes straight through.
+inline double thinSlabReflectance(double R) {
+    return R < 1.0 ? 2.0 * R / (1.0 + R) : 1.0;
+}
+
 }  // namespace snell

@@ -54,6 +54,10 @@ struct GlassMaterial {
     bool absorbs() const { return maxComponent(absorption()) > 0.0; }
 };
 
+// Beer-Lambert's sigma_a = -ln(color) / distance (1/m), 0 for an infinite distance: the
+// absorption coefficient of glass and of transmitting pbr (KHR_materials_volume).
+Color absorptionCoefficient(const Color& attenuationColor, double attenuationDistance);
+
 // Frosted glass: a GGX microfacet interface (Walter et al. 2007) on a glass medium,
 // rendered by Monte Carlo (materials/rough_dielectric.h).
 struct RoughGlassMaterial : GlassMaterial {
@@ -76,6 +80,21 @@ struct PbrMaterial {
     double roughness = 0.5;  // in [0, 1]; GGX alpha = roughness^2
     double ior = 1.5;        // the dielectric's index, [1, 100]: f0 = ((ior-1)/(ior+1))^2
     double occlusionStrength = 1.0;  // glTF occlusionTexture.strength, [0, 1]
+    // KHR_materials_transmission: the fraction of the dielectric part that is transmitted
+    // through a glass interface of `ior` (tinted by the base colour, GGX of `roughness`)
+    // instead of being diffusely reflected, in [0, 1]; a texture (ColorSlot::Transmission,
+    // its R channel) multiplies it. The BSDF is the glTF specification's mixture
+    // (materials/bsdf.h, PbrTransmissionBsdf; docs/bsdfs.md).
+    double transmission = 0.0;
+    // With transmission: a thin sheet with the outside on both sides (glTF without
+    // KHR_materials_volume), or the boundary of a solid of index `ior` whose inside absorbs
+    // as GlassMaterial's does (attenuationColor, attenuationDistance).
+    bool thinWalled = false;
+    Color attenuationColor{1.0};  // RGB in (0, 1]
+    double attenuationDistance = std::numeric_limits<double>::infinity();  // metres, > 0
+
+    // Some point of the surface transmits (the texture can only lower the factor).
+    bool transmits() const { return transmission > 0.0; }
 };
 
 // The alternatives in the order of MaterialType.
@@ -87,8 +106,9 @@ inline constexpr int kMaterialTypes = 5;
 // The keys a texture can multiply (textures/texture_spec.h): the value used at a point is
 // the constant here times the texture there. Transmittance is glass's tint or milk glass's
 // transmitted fraction; reflectance milk glass's reflected fraction; BaseColor, Metallic,
-// Roughness and Occlusion belong to the pbr material. Metallic, Roughness and Occlusion are
-// scalar: they read one channel of their texture (TextureSpec::channel).
+// Roughness, Occlusion and Transmission belong to the pbr material. Metallic, Roughness,
+// Occlusion and Transmission are scalar: they read one channel of their texture
+// (TextureSpec::channel).
 enum class ColorSlot {
     Ka,
     Kd,
@@ -99,9 +119,10 @@ enum class ColorSlot {
     BaseColor,
     Metallic,
     Roughness,
-    Occlusion
+    Occlusion,
+    Transmission
 };
-inline constexpr int kColorSlots = 10;
+inline constexpr int kColorSlots = 11;
 
 // Surface relief: the shading normal perturbed by a texture before the material is
 // evaluated (shading/relief.h, docs/relief.md); the geometry stays flat, so silhouettes and
@@ -185,6 +206,29 @@ struct Material {
     // glass included; thinGlass() tells it apart).
     bool isDielectric() const { return glass() != nullptr; }
     bool thinGlass() const { return glass() && glass()->thinWalled; }
+    // The surface bounds a medium of its own index (the renderers' media and absorption):
+    // glass that is not thin-walled, or transmitting pbr that is not thin-walled.
+    bool boundsMedium() const {
+        if (const GlassMaterial* g = glass()) return !g->thinWalled;
+        const auto* p = as<PbrMaterial>();
+        return p && p->transmits() && !p->thinWalled;
+    }
+    // Its index and Beer-Lambert absorption coefficient (1/m); only where boundsMedium().
+    double mediumIor() const {
+        if (const GlassMaterial* g = glass()) return g->ior;
+        return as<PbrMaterial>()->ior;
+    }
+    Color mediumAbsorption() const {
+        if (const GlassMaterial* g = glass()) return g->absorption();
+        const auto* p = as<PbrMaterial>();
+        return absorptionCoefficient(p->attenuationColor, p->attenuationDistance);
+    }
+    // The constant colour that tints light crossing into the medium: glass's tint, pbr's
+    // base colour (textures are applied by the BSDF at the point).
+    Color mediumTint() const {
+        if (const GlassMaterial* g = glass()) return g->tint;
+        return as<PbrMaterial>()->baseColor;
+    }
     Color mirror() const {
         const auto* o = as<OpaqueMaterial>();
         return o ? o->kr : Color(0.0);

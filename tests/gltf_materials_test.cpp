@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -52,6 +53,31 @@ Vec2 project(const ProjectiveCamera& camera, const Vec3& p) {
     const double cx = glm::dot(d, camera.right) / z, cy = glm::dot(d, camera.up) / z;
     return {(cx + camera.halfHeight * camera.aspect) / camera.filmToCameraX,
             (camera.halfHeight - cy) / camera.filmToCameraY};
+}
+
+// A 96 x 54 Whitted render of the scene's transmitting objects in front of a grey
+// background (0.5), and the pixel at each one's projected centre that the frame holds.
+struct CentrePixel {
+    const Object* object;
+    Color color;
+};
+std::vector<CentrePixel> transmittingCentresOnGrey(Scene& scene) {
+    scene.background = Color(0.5);
+    scene.camera.width = 96;
+    scene.camera.height = 54;
+    const Image image = test::renderWhittedScene(scene, 1);
+    const ProjectiveCamera camera(scene.camera);
+    std::vector<CentrePixel> out;
+    for (const Object& o : scene.objects) {
+        const auto* pbr = scene.materials[static_cast<std::size_t>(o.material)].as<PbrMaterial>();
+        if (!pbr || !pbr->transmits()) continue;
+        const Bounds b = objectBounds(o);
+        const Vec2 px = project(camera, 0.5 * (b.lo + b.hi));
+        const int x = static_cast<int>(px.x), y = static_cast<int>(px.y);
+        if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
+        out.push_back({&o, image.at(x, y)});
+    }
+    return out;
 }
 
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
@@ -346,24 +372,12 @@ TEST_F(GltfMaterials, AttenuationRowsFollowBeerLambertThroughASlab) {
 // background's 0.5.
 TEST_F(GltfMaterials, IorRowIsGlassAndVisible) {
     Scene scene = importGltfScene(kAssets + "17_ior/17_ior.gltf").scene;
-    scene.background = Color(0.5);
-    scene.camera.width = 96;
-    scene.camera.height = 54;
-    const Image image = test::renderWhittedScene(scene, 1);
-    const ProjectiveCamera camera(scene.camera);
-    int glassSeen = 0;
-    for (const Object& o : scene.objects) {
-        const auto* pbr = scene.materials[static_cast<std::size_t>(o.material)].as<PbrMaterial>();
-        if (!pbr || !pbr->transmits()) continue;
-        const Bounds b = objectBounds(o);
-        const Vec2 px = project(camera, 0.5 * (b.lo + b.hi));
-        const int x = static_cast<int>(px.x), y = static_cast<int>(px.y);
-        if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
-        ++glassSeen;
-        EXPECT_GT(maxComponent(image.at(x, y)), 0.02) << o.name;
-        EXPECT_LT(maxComponent(image.at(x, y)), 0.5) << o.name;
+    const std::vector<CentrePixel> seen = transmittingCentresOnGrey(scene);
+    for (const CentrePixel& p : seen) {
+        EXPECT_GT(maxComponent(p.color), 0.02) << p.object->name;
+        EXPECT_LT(maxComponent(p.color), 0.5) << p.object->name;
     }
-    EXPECT_GE(glassSeen, 1);
+    EXPECT_GE(seen.size(), 1u);
 }
 
 // 17_ior's three transmitting cubes (2 m side, centres (6, 0, 0), (9, 0, 0), (12, 0, 0), ior 2,
@@ -505,19 +519,23 @@ TEST_F(GltfMaterials, IorRowsFollowFresnelAndSnell) {
 // transmissionTexture in the Transmission slot, its metallic and roughness (factors and
 // metallicRoughnessTexture), thin-walled without KHR_materials_volume (or with thickness 0)
 // and solid with one; none of the old glass approximation's warnings is left. Whitted then
-// shows, through each transmitting object facing the camera, the grey background (0.5) seen
-// through its glass lobe: not black, and not brighter than what is behind (nothing is lit).
+// shows, through each transmitting object (the others removed), the grey background (0.5)
+// seen through its glass lobe: not black, and not brighter than what is behind (nothing is
+// lit); through TransmissionRoughnessTest's index-1 panel exactly 0.5 c^2.
 TEST_F(GltfMaterials, TransmissionSamplesMapOntoTheSpecificationsMixture) {
-    int checked = 0;
+    int checked = 0, ior1 = 0;
     for (const char* file : {"TransmissionTest/glTF/TransmissionTest.gltf",
                              "TransmissionRoughnessTest/glTF/TransmissionRoughnessTest.gltf"}) {
         const std::string path = kAssets + file;
         const GltfImport imported = importGltfScene(path);
         std::ifstream in(path);
         const json doc = json::parse(in);
+        std::map<std::string, int> named;  // TransmissionTest names three materials alike
+        for (const json& g : doc["materials"]) ++named[g.value("name", "")];
         for (const json& g : doc["materials"]) {
             if (!g.contains("extensions") ||
-                !g["extensions"].contains("KHR_materials_transmission"))
+                !g["extensions"].contains("KHR_materials_transmission") ||
+                named[g.value("name", "")] != 1)
                 continue;
             const json& ext = g["extensions"]["KHR_materials_transmission"];
             const json& mr = g["pbrMetallicRoughness"];
@@ -543,29 +561,34 @@ TEST_F(GltfMaterials, TransmissionSamplesMapOntoTheSpecificationsMixture) {
                 ++checked;
             }
         }
+        // Only the transmitting objects, in front of the grey background, unlit.
         Scene scene = imported.scene;
-        scene.background = Color(0.5);
-        scene.lights.clear();
-        scene.camera.width = 96;
-        scene.camera.height = 54;
-        const Image image = test::renderWhittedScene(scene, 1);
-        const ProjectiveCamera camera(scene.camera);
-        int seen = 0;
-        for (const Object& o : scene.objects) {
+        std::erase_if(scene.objects, [&](const Object& o) {
             const auto* p = scene.materials[static_cast<std::size_t>(o.material)].as<PbrMaterial>();
-            if (!p || !p->transmits() || p->metallic > 0.0) continue;
-            const Bounds b = objectBounds(o);
-            const Vec2 px = project(camera, 0.5 * (b.lo + b.hi));
-            const int x = static_cast<int>(px.x), y = static_cast<int>(px.y);
-            if (x < 0 || y < 0 || x >= image.width || y >= image.height) continue;
-            ++seen;
-            EXPECT_TRUE(isFinite(image.at(x, y))) << o.name;
-            EXPECT_GT(maxComponent(image.at(x, y)), 0.02) << file << " " << o.name;
-            EXPECT_LE(maxComponent(image.at(x, y)), 0.5 + 1e-9) << file << " " << o.name;
+            return !p || !p->transmits();
+        });
+        scene.lights.clear();
+        const std::vector<CentrePixel> seen = transmittingCentresOnGrey(scene);
+        for (const CentrePixel& p : seen) {
+            const std::string& name = p.object->name;
+            EXPECT_TRUE(isFinite(p.color)) << name;
+            std::printf("[transmission] %s %s: %.4f %.4f %.4f\n", file, name.c_str(), p.color.r,
+                        p.color.g, p.color.b);
+            EXPECT_GT(maxComponent(p.color), 0.02) << file << " " << name;
+            EXPECT_LE(maxComponent(p.color), 0.5 + 1e-9) << file << " " << name;
+            if (name == "IOR_1.0") {
+                // A solid of the outside's index is no interface: at the panel's centre
+                // (metallic 0 in its texture, so w = 1) both faces pass the base colour
+                // c = (0.5, 0.7, 0.9), unbent and unreflected: 0.5 c^2.
+                const Color c(0.5, 0.7, 0.9);
+                for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.color[k], 0.5 * c[k] * c[k], 1e-6) << k;
+                ++ior1;
+            }
         }
-        EXPECT_GE(seen, 1) << file;
+        EXPECT_GE(seen.size(), 1u) << file;
     }
-    EXPECT_GE(checked, 15);
+    EXPECT_GE(checked, 14);
+    EXPECT_EQ(ior1, 1);
 }
 
 // --- Small files: embedded and external images, samplers, transforms, errors ---------------

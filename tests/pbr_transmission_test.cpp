@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <tuple>
 
 #include "chi_square.h"
@@ -171,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(
 // --- Sample weights, pdfs, energy -------------------------------------------------------
 
 // Every non-delta sample's weight is evalBsdf / pdf and its pdf is pdfBsdf (MIS relies on
-// both); a delta sample (smooth lobes) has no pdf and a weight of at most 1.
+// both); a delta sample (smooth lobes) has no pdf.
 TEST(PbrTransmission, SampleWeightsAreEvalOverPdf) {
     for (const double roughness : {0.0, 0.4}) {
         for (const bool thin : {false, true}) {
@@ -185,7 +186,6 @@ TEST(PbrTransmission, SampleWeightsAreEvalOverPdf) {
                 const BsdfScatter s = sampleBsdf(b, p, wo, stream);
                 if (s.status != ScatterStatus::Scattered) continue;
                 ++scattered;
-                EXPECT_LE(maxComponent(s.weight), 1.0 + 1e-12);
                 if (s.delta) {
                     ++delta;
                     EXPECT_EQ(s.pdf, 0.0);
@@ -198,8 +198,11 @@ TEST(PbrTransmission, SampleWeightsAreEvalOverPdf) {
             }
             EXPECT_GT(scattered, 2000) << roughness << thin;
             // Smooth: every lobe is a delta but the pbr part's diffuse one.
-            if (roughness > 0.0) EXPECT_EQ(delta, 0);
-            else EXPECT_GT(delta, 500);
+            if (roughness > 0.0) {
+                EXPECT_EQ(delta, 0);
+            } else {
+                EXPECT_GT(delta, 500);
+            }
         }
     }
 }
@@ -219,7 +222,8 @@ Color albedoEstimate(const Bsdf& b, const Vec3& wo, int n, std::uint64_t seed) {
 // Transmission 1, metallic 0 is the glass BSDF: with w = 1 the sampler draws the glass
 // lobe with the same numbers, so sample by sample the albedo estimates agree with those of
 // rough_glass (RoughDielectricBsdf) and smooth glass (SmoothDielectricBsdf) tinted by the
-// base colour, from outside and from inside; and no sample creates energy (<= 1).
+// base colour, from outside and from inside; from outside the albedo is at most 1 (from
+// inside, radiance crossing into the rarer medium gains eta^2).
 TEST(PbrTransmission, FullTransmissionIsTheGlassBsdf) {
     const Color base(0.9, 0.7, 0.5);
     for (const bool below : {false, true}) {
@@ -230,7 +234,9 @@ TEST(PbrTransmission, FullTransmissionIsTheGlassBsdf) {
             const RoughDielectricBsdf glass{{roughnessToAlpha(0.5), 1.5, 1.0}, base};
             const Color a = albedoEstimate(rough, wo, 20000, 5), g = albedoEstimate(glass, wo, 20000, 5);
             for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], g[c], 1e-9) << theta << below;
-            EXPECT_LE(maxComponent(a), 1.0);
+            if (!below) {
+                EXPECT_LE(maxComponent(a), 1.0);  // inside, radiance gains eta^2
+            }
             const Bsdf smooth = bsdfOf(pbrMaterial(0.0, 0.0, 1.0, false, base), point);
             const SmoothDielectricBsdf smoothGlass{1.5, 1.0, base};
             const Color s = albedoEstimate(smooth, wo, 4000, 6),
@@ -387,10 +393,16 @@ TEST(PbrTransmission, SolidSlabFollowsTheSeriesOfItsFaces) {
 
 // --- snell JSON -----------------------------------------------------------------------------
 
+const Material& paneOf(const Scene& scene) {
+    for (const Material& m : scene.materials)
+        if (m.name == "pane") return m;
+    throw std::runtime_error("no pane material");
+}
+
 TEST(PbrTransmission, JsonKeysAndErrors) {
     const Scene scene = parseScene(
         paneScene(R"({"type": "pbr", "transmission": 0.4, "thin_walled": true})"), "p.json");
-    const PbrMaterial* p = scene.materials.at(1).as<PbrMaterial>();
+    const PbrMaterial* p = paneOf(scene).as<PbrMaterial>();
     ASSERT_TRUE(p);
     EXPECT_EQ(p->transmission, 0.4);
     EXPECT_TRUE(p->thinWalled);
@@ -398,8 +410,8 @@ TEST(PbrTransmission, JsonKeysAndErrors) {
         paneScene(R"({"type": "pbr", "transmission": 1, "attenuation_color": [0.5, 0.6, 0.7],
                       "attenuation_distance": 2})"),
         "p.json");
-    EXPECT_TRUE(solid.materials.at(1).boundsMedium());
-    EXPECT_NEAR(solid.materials.at(1).mediumAbsorption().r, -std::log(0.5) / 2.0, 1e-15);
+    EXPECT_TRUE(paneOf(solid).boundsMedium());
+    EXPECT_NEAR(paneOf(solid).mediumAbsorption().r, -std::log(0.5) / 2.0, 1e-15);
     auto fails = [](const std::string& pane, const std::string& expected) {
         try {
             parseScene(paneScene(pane), "p.json");

@@ -264,7 +264,7 @@ Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoi
     const Bsdf bsdf = evalMaterial(material, point, shading_);
     Color L = emittedRadiance(material, point, shading_);
     if (std::holds_alternative<SmoothDielectricBsdf>(bsdf))
-        return L + dielectric(ray, hit, point, smoothGlassLobe(bsdf),
+        return L + dielectric(ray, hit, point, smoothGlassLobe(bsdf), Color(0.0),
                               cornerHits ? &*cornerHits : nullptr, depth, throughput, media,
                               context, probe);
 
@@ -286,14 +286,14 @@ Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoi
                 return transmission(origin, c.sample.wi, origins.reach(c, origin), context, probe);
             });
 
-    // The glass lobe of transmitting pbr: w of what glass would refract and reflect.
-    if (const SmoothGlassLobe glass = smoothGlassLobe(bsdf); glass.glass)
-        L += dielectric(ray, hit, point, glass, cornerHits ? &*cornerHits : nullptr, depth,
-                        throughput, media, context, probe);
-
     // The ideal mirror: the local model's kr, or the Fresnel weight of a smooth pbr surface
     // (a rough one reflects only the direct light above: its lobe needs --mode mc).
     const Color kr = mirrorReflectance(bsdf, point, wo);
+    // Transmitting pbr: w of what glass would refract and reflect, the pbr part's mirror
+    // on the same reflected ray.
+    if (const SmoothGlassLobe glass = smoothGlassLobe(bsdf); glass.glass)
+        return L + dielectric(ray, hit, point, glass, kr, cornerHits ? &*cornerHits : nullptr,
+                              depth, throughput, media, context, probe);
     if (!(maxComponent(kr) > 0.0)) return L;
     const Color mirrorThroughput = throughput * kr;
     if (plan_.mirrorReflection && depth < scene_.limits.maxDepth &&
@@ -385,12 +385,20 @@ WhittedIntegrator::Interface WhittedIntegrator::crossInterface(const Ray& ray,
 template <typename Probe>
 Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
                                     const ShadingPoint& point, const SmoothGlassLobe& lobe,
-                                    const CornerHits* cornerHits, int depth,
-                                    const Color& throughput, const MediumStack& media,
+                                    const Color& alsoReflected, const CornerHits* cornerHits,
+                                    int depth, const Color& throughput, const MediumStack& media,
                                     TraceContext& context, Probe& probe) const {
     if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
     const Vec3 wo = -ray.dir;
     const Vec3 sideNormal = point.sideNormal();
+    // The reflected ray, of reflectance R, on the viewer's side.
+    auto reflectedRay = [&](const Color& R, const Vec3& dir) {
+        if (!(maxComponent(throughput * R) > scene_.limits.minContribution)) return Color(0.0);
+        std::optional<PixelCorners> reflected;
+        if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
+        return R * trace(spawn(hit, hit.p, sideNormal, dir, reflected ? &*reflected : nullptr),
+                         RayKind::Reflection, depth + 1, throughput * R, media, context, probe);
+    };
     if (lobe.glass->thin) {
         // A thin sheet (GlassMaterial::thinWalled): its two faces reflect thinSlabReflectance,
         // the rest goes straight on, tinted, in the same medium.
@@ -398,14 +406,7 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
         const double R =
             lobe.weight * (split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0);
         const Color weight = (lobe.weight - R) * lobe.glass->tint;
-        Color L(0.0);
-        if (maxComponent(throughput * R) > scene_.limits.minContribution) {
-            std::optional<PixelCorners> reflected;
-            if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
-            L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
-                                 reflected ? &*reflected : nullptr),
-                           RayKind::Reflection, depth + 1, throughput * R, media, context, probe);
-        }
+        Color L = reflectedRay(R + alsoReflected, split.reflected);
         if (maxComponent(throughput * weight) > scene_.limits.minContribution)
             L += weight * trace(spawn(hit, hit.p, sideNormal, ray.dir, ray.corners),
                                 RayKind::Refraction, depth + 1, throughput * weight, media, context,
@@ -414,28 +415,23 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
     }
     const Interface face = crossInterface(ray, hit, lobe.glass->tint, media, context);
     const double eta = face.etaT / face.etaI;
-    Color L(0.0);
     if (eta == 1.0) {
         // Index-matched (an IOR-1 object, or a face inside a medium that outranks it): no
         // reflection, no bending, only the colour.
+        Color L(0.0);
+        if (maxComponent(alsoReflected) > 0.0)
+            L = reflectedRay(alsoReflected, mirrorDirection(point, wo));
         const Color weight = lobe.weight * face.transmittance;
         const Color passThroughput = throughput * weight;
         if (maxComponent(passThroughput) <= scene_.limits.minContribution) return L;
-        return weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir, ray.corners),
-                              RayKind::Refraction, depth + 1, passThroughput, face.beyond, context,
-                              probe);
+        return L + weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir, ray.corners),
+                                  RayKind::Refraction, depth + 1, passThroughput, face.beyond,
+                                  context, probe);
     }
     // The shading normal bends both rays (materials/bsdf.h, splitDielectric).
     const DielectricSplit split = splitDielectric(point, wo, eta);
     const double R = lobe.weight * split.reflectance;
-    const Color reflectedThroughput = throughput * R;
-    if (maxComponent(reflectedThroughput) > scene_.limits.minContribution) {
-        std::optional<PixelCorners> reflected;
-        if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
-        L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
-                             reflected ? &*reflected : nullptr),
-                       RayKind::Reflection, depth + 1, reflectedThroughput, media, context, probe);
-    }
+    Color L = reflectedRay(R + alsoReflected, split.reflected);
     if (!split.transmitted) {
         ++context.totalInternalReflections;
         return L;

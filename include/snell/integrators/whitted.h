@@ -117,10 +117,12 @@ class WhittedIntegrator {
                 const Color& throughput, const MediumStack& media, TraceContext& context,
                 Probe& probe) const;
     Color escaped(const Ray& ray) const;
-    // The rays of a smooth glass lobe (all of glass, w of transmitting pbr), times its weight.
+    // The rays of a smooth glass lobe (all of glass, w of transmitting pbr), times its weight;
+    // `alsoReflected` (the pbr part's mirror) rides on its reflected ray: one ray, not two.
     template <typename Probe>
     Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
-                     const SmoothGlassLobe& lobe, const CornerHits* cornerHits, int depth,
+                     const SmoothGlassLobe& lobe, const Color& alsoReflected,
+                     const CornerHits* cornerHits, int depth,
                      const Color& throughput, const MediumStack& media, TraceContext& context,
                      Probe& probe) const;
     template <typename Probe>

@@ -25,6 +25,14 @@ bool pbrTransmits(const Material& m) {
     return pbr && pbr->transmits();
 }
 
+// Transmitting pbr whose glass lobe may be rough (frosted, like rough_glass): Monte Carlo.
+bool pbrRoughTransmission(const Material& m) {
+    const auto* pbr = m.as<PbrMaterial>();
+    return pbr && pbr->transmits() &&
+           (m.texture(ColorSlot::Roughness) >= 0 ||
+            !effectivelySmooth(roughnessToAlpha(pbr->roughness)));
+}
+
 bool pbrMirror(const Material& m) {
     const auto* pbr = m.as<PbrMaterial>();
     return pbr && (effectivelySmooth(roughnessToAlpha(pbr->roughness)) ||
@@ -197,8 +205,8 @@ Plan makePlan(const Scene& scene) {
         const Material& m = scene.materials[i];
         anyMirror |= maxComponent(m.mirror()) > 0.0 || pbrMirror(m);
         anyGlass |= m.isDielectric() || pbrTransmits(m);
-        plan.monteCarlo |=
-            m.type() == MaterialType::RoughGlass || m.type() == MaterialType::DiffuseTransmission;
+        plan.monteCarlo |= m.type() == MaterialType::RoughGlass ||
+                           m.type() == MaterialType::DiffuseTransmission || pbrRoughTransmission(m);
         plan.emission |= maxComponent(m.emission) > 0.0;
     }
     plan.surfaceFrames = materialsReadSurfaceFrames(scene);
@@ -280,7 +288,8 @@ Plan makePlan(const Scene& scene) {
     plan.stages.push_back(
         {"monte carlo", plan.monteCarlo,
          plan.monteCarlo
-             ? "a material is rough glass or diffuse transmission: progressive path tracing"
+             ? "a material is rough glass, rough transmitting pbr or diffuse transmission: "
+               "progressive path tracing"
              : "no stochastic material in use (force with --mode mc)"});
     return plan;
 }

@@ -261,13 +261,18 @@ int runRasterBench(const BenchArgs& args) {
             "fragments %.1f\n"
             "  stages (median CPU ms, all threads): shadow maps %.1f, vertex %.1f, setup %.1f, "
             "fragments %.1f\n"
-            "  %lld culled, %lld clipped, %lld outside, %lld fragments\n",
+            "  %lld culled, %lld clipped, %lld outside, %lld fragments, %lld in front when "
+            "drawn, %lld shaded\n"
+            "  overdraw %.3f fragments per shaded pixel; shading each fragment in front when "
+            "drawn would shade %.3f per pixel\n",
             shadows ? "with shadows" : "no shadows", ms, args.repeats,
             1e3 * *std::min_element(frame.begin(), frame.end()), 1e3 * median(cpu),
             triangles / median(frame) * 1e-6, 1e3 * median(shadow), last.shadowViews,
             1e3 * median(vertex), 1e3 * median(setup), 1e3 * median(fragment),
             1e3 * median(shadowCpu), 1e3 * median(vertexCpu), 1e3 * median(setupCpu),
-            1e3 * median(fragmentCpu), last.culled, last.clipped, last.outside, last.fragments);
+            1e3 * median(fragmentCpu), last.culled, last.clipped, last.outside, last.fragments,
+            last.inFront, last.shaded, static_cast<double>(last.fragments) / std::max(1LL, last.shaded),
+            static_cast<double>(last.inFront) / std::max(1LL, last.shaded));
         return median(frame);
     };
     // --no-shadows times the frame without shadow maps only; otherwise both are timed.

@@ -1,10 +1,13 @@
 #include "snell/raster/rasterizer.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <ctime>
 #include <limits>
 #include <memory>
@@ -189,35 +192,6 @@ struct MeshSetup {
     Cull cull = Cull::None;
     std::vector<std::vector<std::uint32_t>> bins;  // triangles per band of rows, in order
 };
-
-// Shadow maps: one per direct light, over every mesh that blocks light.
-std::vector<std::unique_ptr<ShadowMap>> renderShadowMaps(const FrameSetup& frame,
-                                                         const std::vector<RasterMesh>& meshes,
-                                                         const BoundingSphere& bounds,
-                                                         const RasterOptions& options,
-                                                         tbb::task_arena& arena) {
-    std::vector<std::unique_ptr<ShadowMap>> maps(frame.lights.size());
-    if (!options.shadows || meshes.empty()) return maps;
-    std::vector<bool> casts(meshes.size());
-    for (std::size_t m = 0; m < meshes.size(); ++m) {
-        const Material& material = frame.material(meshes[m]);
-        const GlassMaterial* glass = material.glass();
-        // Partly transparent surfaces let light through entirely (rendererLimitations says so).
-        casts[m] = !(glass && glass->shadowTransmission) && !material.partlyTransparent();
-    }
-    arena.execute([&] {
-        tbb::parallel_for(std::size_t{0}, frame.lights.size(), [&](std::size_t l) {
-            // An area light's emitter casts no shadow of its own light (its centroid may be
-            // inside it).
-            std::vector<bool> castsHere = casts;
-            for (std::size_t m = 0; m < meshes.size(); ++m)
-                if (meshes[m].object == frame.lightObject[l]) castsHere[m] = false;
-            maps[l] = std::make_unique<ShadowMap>(*frame.lights[l], meshes, castsHere, bounds,
-                                                  options.shadowMaps);
-        });
-    });
-    return maps;
-}
 
 // The camera's clip-from-world matrix; near and far (metres) from the bounds unless given.
 struct CameraProjection {
@@ -535,6 +509,81 @@ double fragmentOpacity(const FrameSetup& frame, const RasterMesh& mesh, const Ma
     return materialOpacity(material, point, frame.shading);
 }
 
+// Shadow maps: one per direct light, over every mesh that blocks light.
+std::vector<std::unique_ptr<ShadowMap>> renderShadowMaps(const FrameSetup& frame,
+                                                         const std::vector<RasterMesh>& meshes,
+                                                         const BoundingSphere& bounds,
+                                                         const RasterOptions& options,
+                                                         tbb::task_arena& arena) {
+    std::vector<std::unique_ptr<ShadowMap>> maps(frame.lights.size());
+    if (!options.shadows || meshes.empty()) return maps;
+    std::vector<Caster> casts(meshes.size());
+    for (std::size_t m = 0; m < meshes.size(); ++m) {
+        const Material& material = frame.material(meshes[m]);
+        const GlassMaterial* glass = material.glass();
+        casts[m] = glass && glass->shadowTransmission ? Caster::None
+                   : material.partlyTransparent()     ? Caster::Coverage
+                                                      : Caster::Opaque;
+    }
+    // A texel of a surface with coverage blocks the light where the surface's opacity there is
+    // at least one half (docs/raster.md, "Shadows of cut-outs"): exactly the cut-out of a
+    // material with a cutoff, whose opacity is 0 or 1; partly transparent surfaces are
+    // thresholded (the tracers pass 1 - opacity; rendererLimitations says so).
+    const ShadowCoverage coverage = [&](std::size_t m, int triangle, const Vec3& p) {
+        const RasterMesh& mesh = meshes[m];
+        return fragmentOpacity(frame, mesh, frame.material(mesh), p, triangle, -1, -1) >= 0.5;
+    };
+    arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, frame.lights.size(), [&](std::size_t l) {
+            // An area light's emitter casts no shadow of its own light (its centroid may be
+            // inside it).
+            std::vector<Caster> castsHere = casts;
+            for (std::size_t m = 0; m < meshes.size(); ++m)
+                if (meshes[m].object == frame.lightObject[l]) castsHere[m] = Caster::None;
+            maps[l] = std::make_unique<ShadowMap>(*frame.lights[l], meshes, castsHere, bounds,
+                                                  options.shadowMaps, coverage);
+        });
+    });
+    return maps;
+}
+
+// Fragments of a band that passed the depth test, and those shaded (RasterStats).
+struct ShadingCounts {
+    long long inFront = 0, shaded = 0;
+};
+
+// The fragment in front at a pixel, as far as the band's triangles have been drawn.
+struct VisibleFragment {
+    std::int32_t mesh = -1;  // -1: no fragment yet
+    std::int32_t triangle = 0;
+    bool front = true;
+};
+
+// The visibility buffer of one band of rows (docs/raster.md, "Shading each pixel once"): the
+// plain z-buffer keeps, per pixel, the mesh, triangle, side and interpolated attributes of the
+// fragment in front, and the band shades them after its last triangle. Those are the values
+// the fragment shader would have been called with when that fragment was drawn, so the image
+// is the one shading every fragment that passes the depth test gives, with each pixel shaded
+// once instead of once per fragment that passes.
+struct VisibilityBuffer {
+    std::vector<VisibleFragment> fragments;          // per pixel of the band
+    raster_detail::VertexBuffer<double> attributes;  // k per pixel, written where mesh >= 0
+    std::size_t stride = 0;
+
+    void reset(std::size_t pixels, int k) {
+        fragments.assign(pixels, VisibleFragment{});
+        stride = static_cast<std::size_t>(k);
+        attributes.resize(pixels * stride);
+    }
+    void keep(std::size_t pixel, std::int32_t mesh, int triangle, bool front, const double* a) {
+        fragments[pixel] = {mesh, triangle, front};
+        std::copy(a, a + stride, attributes.data() + pixel * stride);
+    }
+    const double* attributesAt(std::size_t pixel) const {
+        return attributes.data() + pixel * stride;
+    }
+};
+
 }  // namespace
 
 RasterResult renderRaster(const Scene& scene, const RasterOptions& options) {
@@ -657,6 +706,40 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         });
     });
     std::vector<PipelineStats> bandStats(static_cast<std::size_t>(bandCount));
+    std::vector<ShadingCounts> bandCounts(static_cast<std::size_t>(bandCount));
+
+    // The fragment shader of mesh m: the colour of pixel (x, y) seen on `triangle` with the
+    // interpolated attributes a.
+    auto shadeFragment = [&](std::size_t m, int x, int y, double z, const double* a, int triangle,
+                             bool front) {
+        const RasterMesh& mesh = meshes[m];
+        const MeshSetup& setup = setups[m];
+        const Vec3 p(a[0], a[1], a[2]);
+        const Vec3 ng = mesh.faceNormals[static_cast<std::size_t>(triangle)];
+        const Vec3 sideNormal = front ? ng : -ng;  // geometric normal on the viewer's side
+        // Shadows are geometry, not intensities: in screen mode (the lecture's linear
+        // interpolation of intensities) the lookup point is still the true surface point seen
+        // through the pixel centre, unprojected from its depth, which is affine in screen
+        // space in both modes.
+        const Vec3 shadowPoint = perspective ? p : pointAtPixel(worldFromClip, screen, x, y, z);
+        auto visibility = [&](int l) {
+            const ShadowMap* map = shadowMaps[static_cast<std::size_t>(l)].get();
+            return map ? map->visibility(shadowPoint, sideNormal) : 1.0;
+        };
+        switch (shading) {
+            case Shading::Flat:
+                return shadeFlat(setup, lightCount, triangle, front, visibility);
+            case Shading::Gouraud:
+                return shadeGouraud(a, lightCount, visibility);
+            case Shading::Phong:
+                return shadePhong(frame, mesh, frame.material(mesh), a, triangle, x, y, front,
+                                  setup.smooth[static_cast<std::size_t>(triangle)] != 0,
+                                  visibility);
+        }
+        return Color(0.0);
+    };
+    // One visibility buffer per thread, reused band after band.
+    tbb::enumerable_thread_specific<VisibilityBuffer> visibilityBuffers;
 
     auto drawBand = [&](int band) {
         Viewport viewport = screen;
@@ -668,43 +751,26 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         if (viewport.firstRow >= viewport.endRow) return;
         PipelineScratch scratch(k);
         PipelineStats& bandStat = bandStats[static_cast<std::size_t>(band)];
+        ShadingCounts& counts = bandCounts[static_cast<std::size_t>(band)];
+        // The band's pixel (x, y) in the visibility buffer.
+        const std::size_t bandPixels = static_cast<std::size_t>(viewport.endRow - viewport.firstRow) *
+                                       static_cast<std::size_t>(imageWidth);
+        auto bandIndex = [&](int x, int y) {
+            return static_cast<std::size_t>(y - viewport.firstRow) *
+                       static_cast<std::size_t>(imageWidth) +
+                   static_cast<std::size_t>(x - window.x0);
+        };
+        VisibilityBuffer* visible = nullptr;
+        if (!decals) {
+            visible = &visibilityBuffers.local();
+            visible->reset(bandPixels, k);
+        }
         for (std::size_t m = 0; m < meshes.size(); ++m) {
             const RasterMesh& mesh = meshes[m];
             const MeshSetup& setup = setups[m];
             const Material& material = frame.material(mesh);
             const std::vector<std::uint32_t>& bin = setup.bins[static_cast<std::size_t>(band)];
             const int priority = scene.objects[static_cast<std::size_t>(mesh.object)].priority;
-            auto shadeFragment = [&](int x, int y, double z, const double* a, int triangle,
-                                     bool front) {
-                const Vec3 p(a[0], a[1], a[2]);
-                const Vec3 ng = mesh.faceNormals[static_cast<std::size_t>(triangle)];
-                const Vec3 sideNormal = front ? ng : -ng;  // geometric normal on the viewer's side
-                // Shadows are geometry, not intensities: in screen mode (the lecture's linear
-                // interpolation of intensities) the lookup point is still the true surface
-                // point seen through the pixel centre, unprojected from its depth, which is
-                // affine in screen space in both modes.
-                const Vec3 shadowPoint =
-                    perspective ? p : pointAtPixel(worldFromClip, screen, x, y, z);
-                auto visibility = [&](int l) {
-                    const ShadowMap* map = shadowMaps[static_cast<std::size_t>(l)].get();
-                    return map ? map->visibility(shadowPoint, sideNormal) : 1.0;
-                };
-                Color L(0.0);
-                switch (shading) {
-                    case Shading::Flat:
-                        L = shadeFlat(setup, lightCount, triangle, front, visibility);
-                        break;
-                    case Shading::Gouraud:
-                        L = shadeGouraud(a, lightCount, visibility);
-                        break;
-                    case Shading::Phong:
-                        L = shadePhong(frame, mesh, material, a, triangle, x, y, front,
-                                       setup.smooth[static_cast<std::size_t>(triangle)] != 0,
-                                       visibility);
-                        break;
-                }
-                return L;
-            };
             auto recordWinner = [&](std::size_t pixel, int triangle) {
                 if (!options.recordCoverage) return;
                 result.objectIds[pixel] = mesh.object;
@@ -717,9 +783,9 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                     if (!(z < depth[pixel]))
                         return;  // z-buffer: nearest wins, ties keep the first drawn
                     depth[pixel] = z;
+                    ++counts.inFront;
                     recordWinner(pixel, triangle);
-                    result.image.set(x - window.x0, y - window.y0,
-                                     shadeFragment(x, y, z, a, triangle, front));
+                    visible->keep(bandIndex(x, y), static_cast<std::int32_t>(m), triangle, front, a);
                     return;
                 }
                 // Decals: the priority-aware depth test, and coverage (decal_depth.h).
@@ -731,7 +797,9 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                     z, bands.ndcBand(p, mesh.faceNormals[t], longestEdge(mesh, triangle)),
                     priority};
                 if (!sample.inFront(winners[pixel])) return;
-                const Color L = shadeFragment(x, y, z, a, triangle, front);
+                ++counts.inFront;
+                ++counts.shaded;
+                const Color L = shadeFragment(m, x, y, z, a, triangle, front);
                 if (alpha < 1.0) {
                     coverage[pixel].push_back({sample, alpha, L});
                     return;
@@ -746,6 +814,19 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                 setup.front.data(), setup.back.empty() ? nullptr : setup.back.data(), k,
                 perspective, setup.cull, viewport, scratch, bandStat, fragment);
         }
+        if (!visible) return;
+        // Shade the fragment left in front at each pixel of the band, once.
+        for (int y = viewport.firstRow; y < viewport.endRow; ++y)
+            for (int x = window.x0; x < window.x1; ++x) {
+                const std::size_t local = bandIndex(x, y);
+                const VisibleFragment& f = visible->fragments[local];
+                if (f.mesh < 0) continue;
+                ++counts.shaded;
+                result.image.set(x - window.x0, y - window.y0,
+                                 shadeFragment(static_cast<std::size_t>(f.mesh), x, y,
+                                               depth[pixelIndex(x, y)], visible->attributesAt(local),
+                                               f.triangle, f.front));
+            }
     };
     arena.execute([&] { tbb::parallel_for(0, bandCount, [&](int band) { drawBand(band); }); });
     for (std::size_t pixel = 0; pixel < coverage.size(); ++pixel) {
@@ -760,6 +841,10 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
     stats.culled += total.culled;  // clipped back faces, counted in the first band
     stats.clipped = total.clipped;
     stats.fragments = total.fragments;
+    for (const ShadingCounts& c : bandCounts) {
+        stats.inFront += c.inFront;
+        stats.shaded += c.shaded;
+    }
     stats.fragmentSeconds = secondsSince(stageStart);
     stats.fragmentCpuSeconds = processCpuSeconds() - cpuStart;
     stats.drawSeconds = secondsSince(drawStart);

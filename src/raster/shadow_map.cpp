@@ -98,7 +98,11 @@ void scanDepth(const DepthVertex& a, const DepthVertex& b, const DepthVertex& c,
         const double depthB = shortEdgesLeft ? longDepth : shortDepth;
         const double span = xb - xa;
         const double invWStep = invWB - invWA, depthStep = depthB - depthA;
-        float* out = view.depth.data() + static_cast<std::size_t>(row) * size;
+        // The row's texels in its blocks (DepthView::texelIndex): column c at out[block(c)].
+        float* out = view.depth.data() + view.texelIndex(0, row);
+        auto block = [](int column) {
+            return static_cast<std::size_t>(((column >> 2) << 4) | (column & 3));
+        };
         // Two texels at a time (SSE2 on x86-64): each lane does the scalar operations below,
         // so the stored depths are the same; the long spans of a floor halve their divisions.
         int col = colBegin;
@@ -110,15 +114,18 @@ void scanDepth(const DepthVertex& a, const DepthVertex& b, const DepthVertex& c,
             const Double2 depthOverW = depthB - depthStep * t;
             const Double2 w = 1.0 / invW;
             const Double2 depth = depthOverW * w;
-            out[col] = std::min(out[col], static_cast<float>(depth[0]));
-            out[col + 1] = std::min(out[col + 1], static_cast<float>(depth[1]));
+            float& first = out[block(col)];
+            float& second = out[block(col + 1)];
+            first = std::min(first, static_cast<float>(depth[0]));
+            second = std::min(second, static_cast<float>(depth[1]));
         }
         for (; col < colEnd; ++col) {
             const double t = (xb - (col + 0.5)) / span;  // (x_b - x_p) / (x_b - x_a)
             const double invW = invWB - invWStep * t;
             const double depthOverW = depthB - depthStep * t;
             const double w = 1.0 / invW;
-            out[col] = std::min(out[col], static_cast<float>(depthOverW * w));
+            float& stored = out[block(col)];
+            stored = std::min(stored, static_cast<float>(depthOverW * w));
         }
     }
 }
@@ -170,9 +177,39 @@ std::uint32_t boxOutsidePlane(const Mat4& clipFromWorld, const Vec3& lo, const V
     return all;
 }
 
+// Draws a mesh with coverage into the view: the general pipeline with the depth and the world
+// point as perspective-correct attributes, and a texel keeps the depth only where `coverage`
+// says the surface is there. The depth is the attribute scanDepth computes, so an opaque texel
+// of such a mesh holds the value an opaque mesh would put there.
+void renderCoverage(DepthView& view, const RasterMesh& mesh, std::size_t m,
+                    const ShadowCoverage& coverage) {
+    const Viewport viewport{view.size, view.size};
+    raster_detail::TransformedVertices vertices;
+    vertices.transform(view.clipFromWorld, mesh.positions, viewport);
+    constexpr int k = 4;  // depth, p
+    std::vector<double> attributes(mesh.positions.size() * k);
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+        const Vec3& p = mesh.positions[i];
+        double* a = attributes.data() + i * k;
+        a[0] = view.depthOf(p), a[1] = p.x, a[2] = p.y, a[3] = p.z;
+    }
+    PipelineScratch scratch(k);
+    PipelineStats stats;
+    drawTriangles(
+        vertices, mesh.triangles, mesh.triangles.size(), [](std::size_t i) { return i; },
+        attributes.data(), nullptr, k, true, Cull::None, viewport, scratch, stats,
+        [&](int x, int y, double, const double* a, int triangle, bool) {
+            float& stored = view.depth[view.texelIndex(x, y)];
+            const auto depth = static_cast<float>(a[0]);
+            if (depth < stored && coverage(m, triangle, Vec3(a[1], a[2], a[3]))) stored = depth;
+        });
+}
+
 void render(DepthView& view, const std::vector<RasterMesh>& meshes,
-            const std::vector<bool>& castsShadow, const std::vector<VertexClusters>& clusters) {
-    view.depth.assign(static_cast<std::size_t>(view.size) * view.size,
+            const std::vector<Caster>& casters, const std::vector<VertexClusters>& clusters,
+            const ShadowCoverage& coverage) {
+    view.blocksPerRow = (view.size + 3) / 4;
+    view.depth.assign(static_cast<std::size_t>(view.blocksPerRow) * view.blocksPerRow * 16,
                       std::numeric_limits<float>::infinity());
     const Viewport viewport{view.size, view.size};
     raster_detail::VertexBuffer<DepthVertex> vertices;
@@ -188,12 +225,16 @@ void render(DepthView& view, const std::vector<RasterMesh>& meshes,
     const std::vector<glm::uvec3> cornerTriangle = {glm::uvec3(0, 1, 2)};
     double cornerDepths[3];
     auto keepNearest = [&](int x, int y, double, const double* a, int, bool) {
-        float& stored = view.depth[static_cast<std::size_t>(y) * view.size + x];
+        float& stored = view.depth[view.texelIndex(x, y)];
         stored = std::min(stored, static_cast<float>(a[0]));
     };
     for (std::size_t m = 0; m < meshes.size(); ++m) {
-        if (!castsShadow[m]) continue;
+        if (casters[m] == Caster::None) continue;
         const RasterMesh& mesh = meshes[m];
+        if (casters[m] == Caster::Coverage) {
+            renderCoverage(view, mesh, m, coverage);
+            continue;
+        }
         const std::size_t n = mesh.positions.size();
         vertices.resize(n);
         outcodes.resize(n);
@@ -297,8 +338,8 @@ BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes) {
 }
 
 ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
-                     const std::vector<bool>& castsShadow, const BoundingSphere& bounds,
-                     const ShadowMapOptions& options)
+                     const std::vector<Caster>& casters, const BoundingSphere& bounds,
+                     const ShadowMapOptions& options, const ShadowCoverage& coverage)
     : options_(options) {
     SNELL_CHECK(light.type() != LightType::Ambient);
     SNELL_CHECK(options.size >= 2);
@@ -335,9 +376,9 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
     }
     std::vector<VertexClusters> clusters(meshes.size());
     for (std::size_t m = 0; m < meshes.size(); ++m)
-        if (castsShadow[m]) clusters[m] = vertexClusters(meshes[m]);
+        if (casters[m] == Caster::Opaque) clusters[m] = vertexClusters(meshes[m]);
     tbb::parallel_for(std::size_t{0}, views_.size(),
-                      [&](std::size_t i) { render(views_[i], meshes, castsShadow, clusters); });
+                      [&](std::size_t i) { render(views_[i], meshes, casters, clusters, coverage); });
 }
 
 const DepthView& ShadowMap::viewFor(const Vec3& p) const {
@@ -354,15 +395,17 @@ double ShadowMap::visibility(const Vec3& p, const Vec3& ng) const {
     const double texel = first.texelFootprint(std::max(first.depthOf(p), 0.0));
     const Vec3 q = p + ng * (options_.normalOffset * texel);
     const DepthView& view = viewFor(q);
-    const Vec4 clip = view.clipFromWorld * Vec4(q, 1.0);
-    if (!(clip.w > 0.0)) return 1.0;
-    const double x = (clip.x / clip.w + 1.0) * 0.5 * view.size;
-    const double y = (1.0 - clip.y / clip.w) * 0.5 * view.size;
+    // The rows x, y and w of clipFromWorld * (q, 1), each in glm's order of operations
+    // ((m0 q.x + m1 q.y) + (m2 q.z + m3)), so the same bits without the unused z row.
+    const Mat4& m = view.clipFromWorld;
+    auto row = [&](int r) { return (m[0][r] * q.x + m[1][r] * q.y) + (m[2][r] * q.z + m[3][r]); };
+    const double w = row(3);
+    if (!(w > 0.0)) return 1.0;
+    const double x = (row(0) / w + 1.0) * 0.5 * view.size;
+    const double y = (1.0 - row(1) / w) * 0.5 * view.size;
     if (!(x >= 0.0 && y >= 0.0 && x < view.size && y < view.size))
         return 1.0;  // outside the map: lit
-    const std::size_t index =
-        static_cast<std::size_t>(static_cast<int>(y)) * view.size + static_cast<std::size_t>(x);
-    const double stored = view.depth[index];
+    const double stored = view.depth[view.texelIndex(static_cast<int>(x), static_cast<int>(y))];
     const double depth = view.depthOf(q);
     return depth <= stored + options_.depthBias * view.texelFootprint(depth) ? 1.0 : 0.0;
 }

@@ -60,6 +60,10 @@ struct RasterStats {
     long long outside = 0;    // rejected by the frustum test
     long long clipped = 0;    // crossed a frustum plane and were clipped
     long long fragments = 0;  // covered pixels generated, before the depth test
+    long long inFront = 0;    // fragments nearer than what their pixel held when drawn
+    long long shaded = 0;     // fragment shader runs: one per covered pixel with the plain
+                              // z-buffer (its visibility buffer), one per passing fragment
+                              // with decals
     int shadowViews = 0;      // depth images rendered from lights
     // Wall-clock seconds by stage (a frame is shadowSeconds + drawSeconds):
     double tessellateSeconds = 0;  // scene to triangles (renderRaster(scene, options) only)

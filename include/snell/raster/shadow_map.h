@@ -10,6 +10,10 @@
 // depth, so it scales with distance), and the depth comparison allows `depthBias`
 // texels more (after Holbert, "Normal Offset Shadows", 2011). Both in texels, so the
 // same numbers hold for every map size and scene scale.
+#include <tbb/cache_aligned_allocator.h>
+
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "snell/raster/raster_mesh.h"
@@ -23,7 +27,9 @@ struct ShadowMapOptions {
 };
 
 // One depth image seen from the light. Depth is the linear distance along the view
-// axis (metres), +infinity where nothing was drawn.
+// axis (metres), +infinity where nothing was drawn. Texels are stored in blocks of 4 x 4 (one
+// 64-byte cache line each, the blocks row by row): a row of camera pixels walks the map along
+// a line in any direction, and blocks cut the cache lines such a walk touches about in half.
 struct DepthView {
     Mat4 clipFromWorld{1.0};
     Vec3 eye{0.0};              // perspective: the light position; orthographic: unused
@@ -32,7 +38,14 @@ struct DepthView {
     double texelAtUnitDepth = 0.0;  // perspective: texel footprint per metre of depth
     double texel = 0.0;             // orthographic: texel footprint, metres
     int size = 0;
-    std::vector<float> depth;
+    int blocksPerRow = 0;  // (size + 3) / 4
+    std::vector<float, tbb::cache_aligned_allocator<float>> depth;  // texelIndex(x, y)
+
+    std::size_t texelIndex(int x, int y) const {
+        const auto bx = static_cast<std::size_t>(x >> 2), by = static_cast<std::size_t>(y >> 2);
+        return (by * static_cast<std::size_t>(blocksPerRow) + bx) * 16 +
+               static_cast<std::size_t>(((y & 3) << 2) | (x & 3));
+    }
 
     double depthOf(const Vec3& p) const;
     double texelFootprint(double atDepth) const {
@@ -47,13 +60,21 @@ struct BoundingSphere {
 };
 BoundingSphere boundingSphere(const std::vector<RasterMesh>& meshes);
 
+// How a mesh casts shadows: not at all, with every texel its triangles cover, or, for a
+// surface with coverage (cut-outs, partly transparent materials), only with the texels where
+// the ShadowCoverage test says the surface is there.
+enum class Caster : std::uint8_t { None, Opaque, Coverage };
+// Whether mesh `mesh`'s surface blocks light at the point p of its triangle `triangle`.
+using ShadowCoverage = std::function<bool(std::size_t mesh, int triangle, const Vec3& p)>;
+
 class ShadowMap {
   public:
-    // Renders the views of `light` (not ambient) over every mesh that casts shadows;
-    // `bounds` is boundingSphere(meshes), computed once for all lights.
+    // Renders the views of `light` (not ambient) over every mesh that casts shadows (`casters`,
+    // one per mesh; `coverage` is asked for Caster::Coverage meshes); `bounds` is
+    // boundingSphere(meshes), computed once for all lights.
     ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
-              const std::vector<bool>& castsShadow, const BoundingSphere& bounds,
-              const ShadowMapOptions& options);
+              const std::vector<Caster>& casters, const BoundingSphere& bounds,
+              const ShadowMapOptions& options, const ShadowCoverage& coverage = {});
 
     // 1 when p (on a surface with unit geometric normal ng facing the light) is lit, else 0.
     double visibility(const Vec3& p, const Vec3& ng) const;

@@ -84,17 +84,15 @@ std::vector<std::string> rendererLimitations(const Scene& scene, Renderer render
                             " relief: Phong shading applies it at every pixel as the tracers do; "
                             "Gouraud shading only at the vertices and flat shading only at the "
                             "face centroids, so relief finer than the mesh is lost there");
-        if (renderer == Renderer::Raster && m.partlyTransparent())
-            notes.push_back(
-                name +
-                (m.opacityCutoff > 0.0
-                     ? " is a cut-out (opacity_cutoff): the rasterizer discards its fragments "
-                       "below the cutoff, but its shadow maps let light through it entirely "
-                       "(the tracers' shadows follow the cut-out)"
-                     : " is partly transparent (opacity): the rasterizer blends it over "
-                       "what lies behind (its fragments sorted by depth at each pixel), but "
-                       "its shadow maps let light through it entirely (the tracers pass 1 - "
-                       "opacity)"));
+        // A cut-out (opacity_cutoff) is drawn and casts shadow-map shadows texel by texel as
+        // the tracers draw it; coverage in between is thresholded in the shadow maps.
+        if (renderer == Renderer::Raster && m.partlyTransparent() && m.opacityCutoff <= 0.0)
+            notes.push_back(name +
+                            " is partly transparent (opacity): the rasterizer blends it over "
+                            "what lies behind (its fragments sorted by depth at each pixel), but "
+                            "its shadow maps threshold its coverage at 0.5, a full shadow where "
+                            "it is at least that and none elsewhere (the tracers pass 1 - "
+                            "opacity)");
         switch (renderer) {
             case Renderer::Raster:
                 if (glass) {

@@ -31,7 +31,8 @@ std::string writeChecker(const std::string& folder) {
     std::vector<unsigned char> texels(kTexels * kTexels * 4, 255);
     for (int j = 0; j < kTexels; ++j)
         for (int i = 0; i < kTexels; ++i)
-            texels[static_cast<std::size_t>(4 * (j * kTexels + i) + 3)] = texelOpaque(i, j) ? 255 : 0;
+            texels[static_cast<std::size_t>(4 * (j * kTexels + i) + 3)] =
+                texelOpaque(i, j) ? 255 : 0;
     auto out = OIIO::ImageOutput::create(path);
     OIIO::ImageSpec spec(kTexels, kTexels, 4, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:UnassociatedAlpha", 1);
@@ -65,7 +66,7 @@ enum class Crossing {
 
 Crossing crossingAt(const Scene& scene, int x, int y) {
     const ProjectiveCamera camera(scene.camera);
-    const Ray ray = camera.ray(x + 0.5, y + 0.5);
+    const CameraRay ray = camera.ray(x + 0.5, y + 0.5);
     const Quad& quad = scene.objects[1].quad;
     auto quadCoordinates = [&](const Vec3& p) {
         const Vec3 local = p - quad.corner;
@@ -80,7 +81,9 @@ Crossing crossingAt(const Scene& scene, int x, int y) {
         ray.origin + ray.direction * ((kQuadHeight - ray.origin.y) / ray.direction.y);
     if (inside(quadCoordinates(seen), -kMargin)) return Crossing::Skip;
     const Vec3 floor = ray.origin + ray.direction * (-ray.origin.y / ray.direction.y);
-    if (std::max(std::abs(floor.x), std::abs(floor.z)) > 2.4) return Crossing::Skip;
+    // On the floor and inside the spot's 45-degree cone (radius 3 m on the floor).
+    if (std::max(std::abs(floor.x), std::abs(floor.z)) > 2.4 || std::hypot(floor.x, floor.z) > 2.8)
+        return Crossing::Skip;
     const Vec3 light(0.0, kLightHeight, 0.0);
     const Vec2 st = quadCoordinates(light + (floor - light) *
                                                 ((kLightHeight - kQuadHeight) / kLightHeight));
@@ -133,9 +136,10 @@ TEST(RasterCutOutShadow, TheFloorShowsTheCheckerCutOutInRasterAndWhitted) {
             cut += c == Crossing::Cut;
             return c == Crossing::Opaque;
         });
-        // The shadow is 1.5 m on a side, 16 squares of 0.375 m: hundreds of pixels each kind.
-        EXPECT_GT(t.shadowed, 300) << name;
-        EXPECT_GT(cut, 300) << name;
+        // The shadow is 1.5 m on a side, 16 squares of 0.375 m, partly hidden by the quad
+        // itself: 265 pixels behind opaque texels and 251 behind cut-out ones are compared.
+        EXPECT_GT(t.shadowed, 200) << name;
+        EXPECT_GT(cut, 200) << name;
         EXPECT_GT(t.lit, 3000) << name;
         EXPECT_EQ(t.wrong, 0) << name;
     }

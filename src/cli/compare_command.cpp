@@ -271,7 +271,8 @@ int runRasterBench(const BenchArgs& args) {
             1e3 * median(vertex), 1e3 * median(setup), 1e3 * median(fragment),
             1e3 * median(shadowCpu), 1e3 * median(vertexCpu), 1e3 * median(setupCpu),
             1e3 * median(fragmentCpu), last.culled, last.clipped, last.outside, last.fragments,
-            last.inFront, last.shaded, static_cast<double>(last.fragments) / std::max(1LL, last.shaded),
+            last.inFront, last.shaded,
+            static_cast<double>(last.fragments) / std::max(1LL, last.shaded),
             static_cast<double>(last.inFront) / std::max(1LL, last.shaded));
         return median(frame);
     };

@@ -753,8 +753,9 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
         PipelineStats& bandStat = bandStats[static_cast<std::size_t>(band)];
         ShadingCounts& counts = bandCounts[static_cast<std::size_t>(band)];
         // The band's pixel (x, y) in the visibility buffer.
-        const std::size_t bandPixels = static_cast<std::size_t>(viewport.endRow - viewport.firstRow) *
-                                       static_cast<std::size_t>(imageWidth);
+        const std::size_t bandPixels =
+            static_cast<std::size_t>(viewport.endRow - viewport.firstRow) *
+            static_cast<std::size_t>(imageWidth);
         auto bandIndex = [&](int x, int y) {
             return static_cast<std::size_t>(y - viewport.firstRow) *
                        static_cast<std::size_t>(imageWidth) +
@@ -785,7 +786,8 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                     depth[pixel] = z;
                     ++counts.inFront;
                     recordWinner(pixel, triangle);
-                    visible->keep(bandIndex(x, y), static_cast<std::int32_t>(m), triangle, front, a);
+                    visible->keep(bandIndex(x, y), static_cast<std::int32_t>(m), triangle, front,
+                                  a);
                     return;
                 }
                 // Decals: the priority-aware depth test, and coverage (decal_depth.h).
@@ -822,10 +824,10 @@ RasterResult renderRaster(const Scene& scene, const std::vector<RasterMesh>& mes
                 const VisibleFragment& f = visible->fragments[local];
                 if (f.mesh < 0) continue;
                 ++counts.shaded;
-                result.image.set(x - window.x0, y - window.y0,
-                                 shadeFragment(static_cast<std::size_t>(f.mesh), x, y,
-                                               depth[pixelIndex(x, y)], visible->attributesAt(local),
-                                               f.triangle, f.front));
+                const Color L =
+                    shadeFragment(static_cast<std::size_t>(f.mesh), x, y, depth[pixelIndex(x, y)],
+                                  visible->attributesAt(local), f.triangle, f.front);
+                result.image.set(x - window.x0, y - window.y0, L);
             }
     };
     arena.execute([&] { tbb::parallel_for(0, bandCount, [&](int band) { drawBand(band); }); });

@@ -378,7 +378,9 @@ ShadowMap::ShadowMap(const Light& light, const std::vector<RasterMesh>& meshes,
     for (std::size_t m = 0; m < meshes.size(); ++m)
         if (casters[m] == Caster::Opaque) clusters[m] = vertexClusters(meshes[m]);
     tbb::parallel_for(std::size_t{0}, views_.size(),
-                      [&](std::size_t i) { render(views_[i], meshes, casters, clusters, coverage); });
+                      [&](std::size_t i) {
+                          render(views_[i], meshes, casters, clusters, coverage);
+                      });
 }
 
 const DepthView& ShadowMap::viewFor(const Vec3& p) const {

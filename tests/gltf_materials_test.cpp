@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "gltf_test_files.h"
@@ -71,6 +72,7 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
 struct FacePoint {
     Vec3 p;
     Vec2 uv;
+    Vec2 uv1;  // the mesh's second uv set (Mesh::extraUvs), when it has one
     Color color;
     Vec2 pixel;
 };
@@ -108,6 +110,10 @@ std::vector<FacePoint> pointsOnFrontFace(const Scene& scene, int perTriangle) {
                    b2 * mesh.positions[tri.z];
             if (!mesh.uvs.empty())
                 fp.uv = b0 * mesh.uvs[tri.x] + b1 * mesh.uvs[tri.y] + b2 * mesh.uvs[tri.z];
+            if (!mesh.extraUvs.empty()) {
+                const std::vector<Vec2>& set = mesh.extraUvs[0];
+                fp.uv1 = b0 * set[tri.x] + b1 * set[tri.y] + b2 * set[tri.z];
+            }
             fp.color = meshVertexColor(mesh, static_cast<int>(t), {b1, b2});
             fp.pixel = project(camera, fp.p);
             points.push_back(fp);
@@ -158,6 +164,49 @@ TEST_F(GltfMaterials, BoxTexturedShowsItsTextureUprightAndNotMirrored) {
     EXPECT_LT(cMirrored, cUpright - 0.3);
 }
 
+// TextureSettingsTest: five samplers mixing REPEAT, CLAMP_TO_EDGE and MIRRORED_REPEAT per
+// axis. Every textured material gets its sampler's wrapS along u and wrapT along v, read from
+// the file, without a warning; its nine textures over three images hold three decodes.
+TEST_F(GltfMaterials, TextureSettingsTestWrapsEachAxisByItsSampler) {
+    const std::string path = kAssets + "TextureSettingsTest/glTF/TextureSettingsTest.gltf";
+    const GltfImport imported = importGltfScene(path);
+    EXPECT_FALSE(anyWarningContains(imported, "wrap"));
+    json file;
+    std::ifstream(path) >> file;
+    const auto wrapOf = [](int mode) {
+        return mode == 33071 ? TextureWrap::Clamp
+                             : (mode == 33648 ? TextureWrap::Mirror : TextureWrap::Repeat);
+    };
+    int checked = 0, perAxis = 0;
+    for (const json& g : file["materials"]) {
+        if (!g["pbrMetallicRoughness"].contains("baseColorTexture")) continue;
+        const json& texture =
+            file["textures"][g["pbrMetallicRoughness"]["baseColorTexture"]["index"].get<int>()];
+        const json& sampler = file["samplers"][texture["sampler"].get<int>()];
+        const TextureWrapUv expected(wrapOf(sampler.value("wrapS", 10497)),
+                                     wrapOf(sampler.value("wrapT", 10497)));
+        const auto m = std::find_if(imported.scene.materials.begin(),
+                                    imported.scene.materials.end(),
+                                    [&](const Material& x) { return x.name == g["name"]; });
+        ASSERT_NE(m, imported.scene.materials.end()) << g["name"];
+        const int t = m->texture(ColorSlot::BaseColor);
+        ASSERT_GE(t, 0) << g["name"];
+        const TextureSpec& spec = imported.scene.textures[static_cast<std::size_t>(t)];
+        EXPECT_EQ(spec.wrap, expected) << g["name"] << ": " << toString(spec.wrap);
+        ASSERT_TRUE(spec.texels);
+        EXPECT_EQ(spec.texels->wrap(), expected);
+        ++checked;
+        perAxis += expected.u != expected.v;
+    }
+    EXPECT_EQ(checked, 9);
+    // Samplers RepeatSClampT, RepeatTClampS, RepeatSMirrorT and RepeatTMirrorS, on six materials.
+    EXPECT_EQ(perAxis, 6);
+    std::set<const TexelPyramid*> images;
+    for (const TextureSpec& spec : imported.scene.textures)
+        if (spec.texels) images.insert(spec.texels->texels().get());
+    EXPECT_EQ(images.size(), file["images"].size());
+}
+
 // BoxVertexColors (no material: the spec's default, metallic 1, roughness 1, base colour 1):
 // on its front face the rendered colour is one lighting factor times the interpolated
 // vertex colour, channel by channel (a white light, F ~ f0 = the colour near normal view).
@@ -205,6 +254,54 @@ TEST_F(GltfMaterials, BoxVertexColorsShowsTheFilesColours) {
 // the texture's mean texel. The rendered mean is that colour times a grey lighting factor,
 // plus the dielectric's white 4 % specular and a 10 % ambient: at most ~0.1 more b/g; the
 // visible half of the uv map (beak, eyes) shifts r/g by up to ~0.1 too.
+// MultiUVTest: baseColorTexture on TEXCOORD_0, emissiveTexture on TEXCOORD_1. The mesh keeps
+// both sets (the file's (s, 1 - t)), each texture its own, without a warning; with the lights
+// off a face shows its emission, which follows the emissive texture at the TEXCOORD_1 uv
+// (and not at TEXCOORD_0's, where one set per mesh would have placed it).
+TEST_F(GltfMaterials, MultiUvTestPlacesEachTextureByItsOwnSet) {
+    const std::string path = kAssets + "MultiUVTest/glTF/MultiUVTest.gltf";
+    const GltfImport imported = importGltfScene(path);
+    EXPECT_FALSE(anyWarningContains(imported, "uv set"));
+    EXPECT_FALSE(anyWarningContains(imported, "TEXCOORD"));
+    Scene scene = imported.scene;
+    const Mesh& mesh = scene.objects.at(0).mesh;
+    ASSERT_EQ(mesh.uvs.size(), 24u);
+    ASSERT_EQ(mesh.extraUvs.size(), 1u);
+    ASSERT_EQ(mesh.extraUvs[0].size(), 24u);
+    for (const Vec2& uv : mesh.extraUvs[0]) {  // the accessor's min 0, max 0.25, as (s, 1 - t)
+        EXPECT_TRUE(uv.x >= 0.0 && uv.x <= 0.25) << uv.x;
+        EXPECT_TRUE(uv.y >= 0.75 && uv.y <= 1.0) << uv.y;
+    }
+    const Material& m = scene.materials.at(static_cast<std::size_t>(scene.objects[0].material));
+    const TextureSpec& base =
+        scene.textures.at(static_cast<std::size_t>(m.texture(ColorSlot::BaseColor)));
+    const TextureSpec& emissive =
+        scene.textures.at(static_cast<std::size_t>(m.texture(ColorSlot::Emission)));
+    EXPECT_EQ(base.uvSet, 0);
+    EXPECT_EQ(emissive.uvSet, 1);
+    scene.lights.clear();
+    // Large enough that the face's quarter of the 1024-texel emissive image is barely
+    // minified: the trilinear read then stays close to the texel at the point.
+    scene.camera.width = 640;
+    scene.camera.height = 360;
+    const Image image = test::renderWhittedScene(scene, 1);
+    const std::vector<FacePoint> points = pointsOnFrontFace(scene, 150);
+    ASSERT_GT(points.size(), 80u);
+    std::vector<double> rendered, ownSet, firstSet;
+    for (const FacePoint& p : points) {
+        const int x = static_cast<int>(p.pixel.x), y = static_cast<int>(p.pixel.y);
+        ASSERT_TRUE(x >= 0 && y >= 0 && x < image.width && y < image.height);
+        rendered.push_back(luminance(image.at(x, y)));
+        ownSet.push_back(luminance(lookupTexture(emissive, p.uv1, {})));
+        firstSet.push_back(luminance(lookupTexture(emissive, p.uv, {})));
+    }
+    const double cOwn = correlation(rendered, ownSet), cFirst = correlation(rendered, firstSet);
+    std::printf("[MultiUVTest] emission against TEXCOORD_1 %.3f, against TEXCOORD_0 %.3f\n", cOwn,
+                cFirst);
+    EXPECT_GT(cOwn, 0.9);
+    EXPECT_LT(cFirst, cOwn - 0.3);
+}
+
 TEST_F(GltfMaterials, DuckIsYellow) {
     Scene scene = importGltfScene(kAssets + "Duck/Duck.gltf").scene;
     const Material& m = scene.materials.at(static_cast<std::size_t>(scene.objects[0].material));

@@ -109,6 +109,31 @@ TEST(SceneLoader, UnknownMaterialNamesTheKnownOnes) {
               "floor, glass)");
 }
 
+TEST(SceneLoader, TextureWrapIsOneModeOrOnePerAxis) {
+    const auto wrapOf = [](const std::string& wrap) {
+        const Scene scene = parseScene(
+            R"({"materials": {"m": {"kd": {"texture": "fbm", "bake": [4, 4], "wrap": )" + wrap +
+                R"(}}}, "objects": [{"type": "sphere", "material": "m"}]})",
+            "scene.json");
+        return scene.textures.at(0).wrap;
+    };
+    EXPECT_EQ(wrapOf(R"("mirror")"), TextureWrapUv(TextureWrap::Mirror, TextureWrap::Mirror));
+    EXPECT_EQ(wrapOf(R"(["repeat", "clamp"])"),
+              TextureWrapUv(TextureWrap::Repeat, TextureWrap::Clamp));  // [u, v]
+    // Bad values name the file, line and column of the value.
+    const std::string head =
+        R"({"materials": {"m": {"kd": {"texture": "fbm", "bake": [4, 4], "wrap": )";
+    EXPECT_EQ(errorOf(head + R"(["repeat", "tile"]}}}})"),
+              "scene.json:1:82: materials.m.kd.wrap[1]: unknown wrap mode \"tile\" (known: clamp, "
+              "mirror, repeat)");
+    EXPECT_EQ(errorOf(head + R"(["repeat"]}}}})"),
+              "scene.json:1:71: materials.m.kd.wrap: expected one wrap mode or two [u, v], got "
+              "[\"repeat\"]");
+    EXPECT_EQ(errorOf(head + R"("tile"}}}})"),
+              "scene.json:1:71: materials.m.kd.wrap: unknown value \"tile\" (known: clamp, mirror, "
+              "repeat)");
+}
+
 TEST(SceneLoader, MissingFileIsAUserError) {
     try {
         loadScene("/nonexistent/scene.json");

@@ -9,6 +9,7 @@
 #include "snell/sampling/rng.h"
 #include "snell/sampling/warps.h"
 #include "snell/shading/direct_light.h"
+#include "snell/shading/pixel_footprint.h"
 
 namespace snell {
 namespace {
@@ -178,6 +179,57 @@ TEST(ShadingLayer, MeshSurfaceFrameReproducesItsUvMap) {
         const Vec3 edge = mesh.mesh.positions[static_cast<std::size_t>(k)] - mesh.mesh.positions[0];
         EXPECT_LT(glm::length(point.dpdu * duv.x + point.dpdv * duv.y - edge), 1e-14);
     }
+}
+
+TEST(ShadingLayer, SecondUvSetGivesItsOwnUvAndFootprint) {
+    // A triangle with two unrelated uv sets (set 1 rotated, scaled and mirrored against set
+    // 0), and a pixel footprint from four tangent-plane points around the hit: set 1's uv and
+    // its footprint corners must be set 1 interpolated at those points (each uv set is affine
+    // on the triangle's plane, so the mapping is exact). A texture of set 0 reads set 0.
+    Object mesh;
+    mesh.shape = ShapeType::Mesh;
+    mesh.mesh.positions = {Vec3(0.0), Vec3(2.0, 0.0, 0.5), Vec3(0.3, 1.5, 0.0)};
+    mesh.mesh.uvs = {Vec2(0.1, 0.2), Vec2(0.9, 0.3), Vec2(0.2, 0.7)};
+    mesh.mesh.extraUvs = {{Vec2(3.0, -1.0), Vec2(1.0, 2.0), Vec2(-4.0, 0.5)}};
+    mesh.mesh.triangles = {{0u, 1u, 2u}};
+    const std::array<Vec3, 3> p = {mesh.mesh.positions[0], mesh.mesh.positions[1],
+                                    mesh.mesh.positions[2]};
+    const auto set1At = [&](const Vec3& x) {
+        const Vec2 b = triangleBarycentric(p, x);
+        const auto& uv = mesh.mesh.extraUvs[0];
+        return (1.0 - b.x - b.y) * uv[0] + b.x * uv[1] + b.y * uv[2];
+    };
+    SurfaceHit hit;
+    hit.barycentric = {0.25, 0.5};
+    hit.p = 0.25 * p[0] + 0.25 * p[1] + 0.5 * p[2];
+    hit.ng = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+    ShadingPoint point;
+    point.p = hit.p;
+    computeSurfaceFrame(mesh, hit, point);
+    ASSERT_EQ(point.uvSets, 2);
+    CornerHits corners;
+    const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    corners.points = {hit.p - 0.01 * e1, hit.p + 0.02 * e2, hit.p + 0.015 * e1 + 0.01 * e2,
+                      hit.p - 0.005 * e2};
+    corners.valid = true;
+    point.footprint = uvFootprint(corners, point);
+    ASSERT_TRUE(point.footprint.valid);
+
+    const TextureUv set1 = textureLookupPoint(point, 1);
+    EXPECT_LT(glm::length(set1.uv - set1At(hit.p)), 1e-14);
+    EXPECT_LT(glm::length(set1.uv - Vec2(0.25 * 3.0 + 0.25 * 1.0 - 0.5 * 4.0,
+                                         -0.25 + 0.5 + 0.25)), 1e-14);
+    ASSERT_TRUE(set1.footprint.valid);
+    for (std::size_t k = 0; k < 4; ++k)
+        EXPECT_LT(glm::length(set1.footprint.corners[k] - set1At(corners.points[k])), 1e-13) << k;
+    const TextureUv set0 = textureLookupPoint(point, 0);
+    EXPECT_EQ(set0.uv, point.uv);
+    EXPECT_EQ(set0.footprint.corners, point.footprint.corners);
+    // A mesh without the set: set 0.
+    mesh.mesh.extraUvs.clear();
+    ShadingPoint plain;
+    computeSurfaceFrame(mesh, hit, plain);
+    EXPECT_EQ(textureLookupPoint(plain, 1).uv, plain.uv);
 }
 
 TEST(ShadingLayer, QuadAndBoxFramesAreTheirEdges) {

@@ -364,6 +364,74 @@ TEST(TextureFilter, BytesAndPrinting) {
     EXPECT_STREQ(toString(TextureWrap::Clamp), "clamp");
 }
 
+TEST(TextureFilter, EachAxisWrapsByItsOwnMode) {
+    // glTF's sampler with wrapS REPEAT and wrapT CLAMP_TO_EDGE, on the 4 x 4 numbered image
+    // (texel (i, r) = (i, r, i + 10 r)), read outside [0, 1] in both axes. Columns repeat
+    // (period 4), rows clamp to [0, 3]; one mode for both axes would give other texels.
+    const TextureWrapUv repeatClamp(TextureWrap::Repeat, TextureWrap::Clamp);
+    const ImageTexture texture(makeImage(4, 4, numbered), repeatClamp, true);
+    EXPECT_EQ(toString(repeatClamp), "repeat, clamp");
+    EXPECT_EQ(toString(TextureWrapUv(TextureWrap::Mirror)), "mirror");
+    struct Case {
+        int cellU, cellV;    // texel-space cells x = u W, y = (1 - v) H, outside the image
+        int column, row;     // the texel the per-axis rule reads
+    };
+    for (const Case& c : {Case{5, 6, 1, 3}, Case{-3, -2, 1, 0}, Case{9, -7, 1, 0},
+                          Case{-6, 11, 2, 3}, Case{14, 4, 2, 3}}) {
+        // The centre of cell (cellU, cellV) in uv, and a footprint well inside the cell.
+        const Vec2 uv((c.cellU + 0.5) / 4.0, 1.0 - (c.cellV + 0.5) / 4.0);
+        const UvFootprint inside = squareFootprint(uv, 0.01, 0.01);
+        const Color expected = rgb(numbered(c.column, c.row));
+        EXPECT_EQ(texture.lookup(uv, kNoFootprint, TextureFilter::Point), expected) << uv;
+        EXPECT_EQ(texture.texel(c.cellU, c.cellV), expected) << uv;
+        // At a texel centre bilinear weighs one texel in u; in v, cells beyond the edge
+        // clamp to the edge row and so do their neighbours (rows -1 and 4 are rows 0 and 3).
+        if (c.cellV < 0 || c.cellV > 3) {
+            EXPECT_EQ(texture.lookup(uv, kNoFootprint, TextureFilter::Bilinear), expected) << uv;
+            // A footprint inside one cell: the area filter is that texel, trilinear at level 0
+            // is bilinear.
+            for (TextureFilter filter : {TextureFilter::Footprint, TextureFilter::Trilinear}) {
+                const Color got = texture.lookup(uv, inside, filter);
+                EXPECT_NEAR(got.b, expected.b, 1e-9) << toString(filter) << " " << uv;
+            }
+        }
+    }
+    // Every filter, any footprint: on an image whose red depends on the column only and
+    // green on the row only, red reads as under repeat on both axes and green as under clamp
+    // on both (each filter is a weighted sum of wrapped texels, and the mip levels keep the
+    // separation). Swapping the axes' modes, or one mode for both, changes one of them.
+    const auto separable = [](int column, int row) {
+        return Vec4(column * column + 1.0, 3.0 * row + 0.5, 0.0, 1.0);
+    };
+    const ImageTexture perAxis(makeImage(8, 4, separable), repeatClamp, true);
+    const ImageTexture repeat(makeImage(8, 4, separable), TextureWrap::Repeat, true);
+    const ImageTexture clamp(makeImage(8, 4, separable), TextureWrap::Clamp, true);
+    const ImageTexture swapped(makeImage(8, 4, separable),
+                               TextureWrapUv(TextureWrap::Clamp, TextureWrap::Repeat), true);
+    SampleStream stream(11, 0, 0);
+    int swappedDiffers = 0;
+    for (int k = 0; k < 200; ++k) {
+        const Vec2 uv(6.0 * stream.next() - 3.0, 6.0 * stream.next() - 3.0);
+        UvFootprint f;
+        const double scale = std::pow(10.0, 2.5 * stream.next() - 2.5);
+        for (Vec2& corner : f.corners)
+            corner = uv + scale * Vec2(stream.next() - 0.5, stream.next() - 0.5);
+        f.valid = true;
+        for (TextureFilter filter :
+             {TextureFilter::Point, TextureFilter::Bilinear, TextureFilter::Footprint,
+              TextureFilter::Trilinear, TextureFilter::Ewa}) {
+            const Color got = perAxis.lookup(uv, f, filter);
+            EXPECT_NEAR(got.r, repeat.lookup(uv, f, filter).r, 1e-9 * (1.0 + got.r))
+                << toString(filter) << " " << uv;
+            EXPECT_NEAR(got.g, clamp.lookup(uv, f, filter).g, 1e-9 * (1.0 + got.g))
+                << toString(filter) << " " << uv;
+            const Color other = swapped.lookup(uv, f, filter);
+            swappedDiffers += std::abs(other.r - got.r) + std::abs(other.g - got.g) > 1e-6;
+        }
+    }
+    EXPECT_GT(swappedDiffers, 500);  // of 1000: the test sees the axes' modes
+}
+
 // ∫_0^x (-1)^floor(s) ds, the triangle wave: t on even cells, 1 - t on odd ones.
 double squareWaveIntegral(double x) {
     const double cell = std::floor(x);

@@ -10,6 +10,8 @@
 
 #include "snell/core/error.h"
 #include "snell/image/image.h"
+#include "snell/scene/memory_estimate.h"
+#include "snell/scene/scene_loader.h"
 #include "snell/textures/texture.h"
 #include "test_support.h"
 
@@ -107,6 +109,47 @@ TEST_F(TextureLoad, OneChannelIsGreyAndTwoChannelsAreGreyPlusAlpha) {
     EXPECT_NEAR(ga.alpha(0, 0), 51.0 / 255.0, 1e-7);
     EXPECT_EQ(ga.color(1, 0), Color(1.0));
     EXPECT_EQ(ga.alpha(1, 0), 0.0f);
+}
+
+// Textures that read one image with one colour space share its texels, whatever their
+// filter, wrap and uv transform; another colour space decodes the file again (different
+// texels). The memory estimate counts the shared texels once.
+TEST_F(TextureLoad, TexturesOfOneImageAndColourSpaceShareTheirTexels) {
+    const std::vector<std::uint8_t> pixels = {10, 200, 30, 250, 0, 128};  // 2 x 1 RGB
+    writeFile(folder_, "shared.png", 2, 1, 3, OIIO::TypeDesc::UINT8, pixels);
+    const std::string texture = R"({"texture": "image", "file": "shared.png")";
+    const std::string text = R"({"materials": {
+        "a": {"kd": )" + texture + R"(, "filter": "bilinear"}},
+        "b": {"kd": )" + texture + R"(, "filter": "trilinear", "wrap": ["clamp", "mirror"],
+                     "uv_scale": [2, 3]}},
+        "c": {"kd": )" + texture + R"(, "colorspace": "linear", "filter": "footprint"}}},
+      "objects": [{"type": "sphere", "material": "a"}, {"type": "sphere", "material": "b"},
+                  {"type": "sphere", "material": "c"}]})";
+    const Scene scene = parseScene(text, folder_ + "/scene.json");
+    ASSERT_EQ(scene.textures.size(), 3u);
+    const TextureSpec &a = scene.textures[0], &b = scene.textures[1], &c = scene.textures[2];
+    ASSERT_TRUE(a.texels && b.texels && c.texels);
+    EXPECT_EQ(a.texels->texels(), b.texels->texels());  // one decode for a and b
+    EXPECT_NE(a.texels->texels(), c.texels->texels());  // linear: its own
+    // The shared texels carry the pyramid b's trilinear filter needs, and no area tables
+    // (neither a nor b reads them); c's have the tables and no pyramid.
+    EXPECT_TRUE(a.texels->hasMipmaps());
+    EXPECT_FALSE(a.texels->hasAreaTables());
+    EXPECT_TRUE(c.texels->hasAreaTables());
+    EXPECT_FALSE(c.texels->hasMipmaps());
+    // Each keeps its own wrap; the values are the file's, decoded per colour space.
+    EXPECT_EQ(a.texels->wrap(), TextureWrap::Repeat);
+    EXPECT_EQ(b.texels->wrap(), TextureWrapUv(TextureWrap::Clamp, TextureWrap::Mirror));
+    EXPECT_NEAR(lookupTexture(a, {0.25, 0.5}, {}).g, srgbToLinear(200 / 255.0), 1e-6);
+    EXPECT_NEAR(lookupTexture(c, {0.25, 0.5}, {}).g, 200 / 255.0, 1e-6);
+    // b at u = 0.6: u' = 1.2 clamps to the right texel (a repeat would read the left one).
+    EXPECT_NEAR(lookupTexture(b, {0.6, 0.5}, {}).r, srgbToLinear(250 / 255.0), 1e-6);
+
+    const std::uint64_t shared = a.texels->bytes(), own = c.texels->bytes();
+    std::uint64_t counted = 0;
+    for (const MemoryItem& item : estimateMemory(scene, RenderShape{}).items)
+        if (item.what.rfind("textures:", 0) == 0) counted = item.bytes;
+    EXPECT_EQ(counted, shared + own);
 }
 
 TEST_F(TextureLoad, MissingFileIsAUserErrorNamingIt) {

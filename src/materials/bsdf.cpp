@@ -70,16 +70,18 @@ Color textureColor(const Material& material, ColorSlot slot, const ShadingPoint&
                    const ShadingContext& context) {
     const int t = material.texture(slot);
     SNELL_CHECK(t >= 0 && context.textures && point.hasSurfaceFrame);
-    return lookupTexture((*context.textures)[static_cast<std::size_t>(t)], point.uv,
-                         point.footprint);
+    const TextureSpec& texture = (*context.textures)[static_cast<std::size_t>(t)];
+    const TextureUv at = textureLookupPoint(point, texture.uvSet);
+    return lookupTexture(texture, at.uv, at.footprint);
 }
 
 double textureOpacity(const Material& material, const ShadingPoint& point,
                       const ShadingContext& context) {
     SNELL_CHECK(material.opacityTexture >= 0 && context.textures && point.hasSurfaceFrame);
-    const double alpha =
-        lookupTextureAlpha((*context.textures)[static_cast<std::size_t>(material.opacityTexture)],
-                           point.uv, point.footprint);
+    const TextureSpec& texture =
+        (*context.textures)[static_cast<std::size_t>(material.opacityTexture)];
+    const TextureUv at = textureLookupPoint(point, texture.uvSet);
+    const double alpha = lookupTextureAlpha(texture, at.uv, at.footprint);
     return std::clamp(alpha, 0.0, 1.0);
 }
 

@@ -71,7 +71,8 @@ const char* toString(VertexNormals n) {
 RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                                 const std::vector<glm::uvec3>& triangles, VertexNormals weighting,
                                 double creaseAngle, const std::vector<Vec2>& uvs,
-                                const std::vector<Color>& colors) {
+                                const std::vector<Color>& colors,
+                                const std::vector<std::vector<Vec2>>& extraUvs) {
     SNELL_CHECK(weighting != VertexNormals::FromMesh);
     const std::vector<unsigned> weld = weldPositions(positions);
     std::vector<Vec3> faceNormal(triangles.size());
@@ -112,7 +113,15 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
         Vec2 uv;
         Color color;
         unsigned vertex;
+        unsigned source;  // the input vertex it was made from (for the further uv sets)
     };
+    // Further uv sets tell vertices apart too.
+    const auto sameExtraUvs = [&](unsigned a, unsigned b) {
+        for (const std::vector<Vec2>& set : extraUvs)
+            if (set[a] != set[b]) return false;
+        return true;
+    };
+    out.extraUvs.resize(extraUvs.size());
     std::vector<std::vector<Made>> vertexCache(positions.size());
     for (std::size_t f = 0; f < triangles.size(); ++f) {
         for (int c = 0; c < 3; ++c) {
@@ -136,7 +145,8 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
             unsigned vertex = 0;
             bool found = false;
             for (const Made& made : cache) {
-                if (made.normal == n && made.uv == uv && made.color == color) {
+                if (made.normal == n && made.uv == uv && made.color == color &&
+                    sameExtraUvs(made.source, triangles[f][c])) {
                     vertex = made.vertex;
                     found = true;
                     break;
@@ -148,7 +158,9 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                 out.normals.push_back(n);
                 if (withUvs) out.uvs.push_back(uv);
                 if (withColors) out.colors.push_back(color);
-                cache.push_back({n, uv, color, vertex});
+                for (std::size_t k = 0; k < extraUvs.size(); ++k)
+                    out.extraUvs[k].push_back(extraUvs[k][triangles[f][c]]);
+                cache.push_back({n, uv, color, vertex, triangles[f][c]});
             }
             out.triangles[f][c] = vertex;
         }
@@ -208,6 +220,7 @@ std::vector<RasterMesh> tessellateScene(const Scene& scene, const TessellationOp
             raster.positions = std::move(mesh.positions);
             raster.normals = std::move(mesh.normals);
             raster.uvs = std::move(mesh.uvs);
+            raster.extraUvs = std::move(mesh.extraUvs);
             raster.tangents = std::move(mesh.tangents);
             raster.colors = std::move(mesh.colors);
             raster.triangles = std::move(mesh.triangles);
@@ -219,7 +232,8 @@ std::vector<RasterMesh> tessellateScene(const Scene& scene, const TessellationOp
                                                 ? VertexNormals::Average
                                                 : options.normals;
             raster = averageVertexNormals(mesh.positions, mesh.triangles, weighting,
-                                          options.creaseAngle, mesh.uvs, mesh.colors);
+                                          options.creaseAngle, mesh.uvs, mesh.colors,
+                                          mesh.extraUvs);
             // New vertices, new normals: their tangents are made again from the uvs.
             if (!mesh.tangents.empty() && !raster.uvs.empty())
                 raster.tangents = generateTangents(raster.positions, raster.normals, raster.uvs,

@@ -137,6 +137,18 @@ Vec2 vertexUv(const RasterMesh& mesh, std::size_t v) {
     return mesh.uvs.empty() ? Vec2(0.0) : mesh.uvs[v];
 }
 
+// The further uv sets (RasterMesh::extraUvs) at a point weighing the vertices of `tri` by
+// `w` (a vertex, a face centroid: no footprint to map).
+void setExtraUvs(const RasterMesh& mesh, const glm::uvec3& tri, const Vec3& w,
+                 ShadingPoint& point) {
+    point.uvSets = 1 + std::min(static_cast<int>(mesh.extraUvs.size()), kMaxUvSets - 1);
+    for (int k = 0; k + 1 < point.uvSets; ++k) {
+        const std::vector<Vec2>& set = mesh.extraUvs[static_cast<std::size_t>(k)];
+        point.extraUvs[static_cast<std::size_t>(k)].uv =
+            w.x * set[tri.x] + w.y * set[tri.y] + w.z * set[tri.z];
+    }
+}
+
 // The world point at the centre of pixel (x, y) with NDC depth zNdc (Viewport::map inverted).
 Vec3 pointAtPixel(const Mat4& worldFromClip, const Viewport& screen, int x, int y, double zNdc) {
     const double ndcX = 2.0 * (x + 0.5) / screen.width - 1.0;
@@ -285,6 +297,8 @@ void vertexAttributes(const FrameSetup& frame, const RasterMesh& mesh, Shading s
                             const Vec3 nv = side == 0 ? mesh.normals[v] : -mesh.normals[v];
                             ShadingPoint point =
                                 pointWithNormal(p, nv, vertexUv(mesh, v), vertexColor(mesh, v));
+                            const auto vertex = static_cast<unsigned>(v);
+                            setExtraUvs(mesh, glm::uvec3(vertex), Vec3(1.0, 0.0, 0.0), point);
                             if (relief) {
                                 point.dpdu = setup.uvDerivatives.dpdu[v];
                                 point.dpdv = setup.uvDerivatives.dpdv[v];
@@ -318,7 +332,11 @@ void fragmentSurfaceFrame(const FrameSetup& frame, const RasterMesh& mesh, int t
     TriangleAttributes t;
     t.hasUvs = !mesh.uvs.empty();
     t.hasTangents = !mesh.tangents.empty();
+    t.extraUvSets = std::min(static_cast<int>(mesh.extraUvs.size()), kMaxUvSets - 1);
     for (int k = 0; k < 3; ++k) {
+        for (int set = 0; set < t.extraUvSets; ++set)
+            t.extraUvs[static_cast<std::size_t>(set)][static_cast<std::size_t>(k)] =
+                mesh.extraUvs[static_cast<std::size_t>(set)][tri[k]];
         t.positions[static_cast<std::size_t>(k)] = mesh.positions[tri[k]];
         if (t.hasUvs) t.uvs[static_cast<std::size_t>(k)] = mesh.uvs[tri[k]];
         if (t.hasTangents) t.tangents[static_cast<std::size_t>(k)] = mesh.tangents[tri[k]];
@@ -349,6 +367,7 @@ void faceColors(const FrameSetup& frame, const RasterMesh& mesh, tbb::task_arena
             for (int side = 0; side < sides; ++side) {
                 const Vec3 nf = side == 0 ? mesh.faceNormals[t] : -mesh.faceNormals[t];
                 ShadingPoint point = pointWithNormal(centroid, nf, uv, color);
+                setExtraUvs(mesh, tri, Vec3(1.0 / 3.0), point);
                 if (relief) {
                     // The face's own frame at its centroid, as a fragment there would have it.
                     fragmentSurfaceFrame(frame, mesh, static_cast<int>(t), -1, -1, point);

@@ -167,19 +167,28 @@ struct Importer {
                 m.normals.push_back(len > 0.0 ? n / len : Vec3(0.0, 1.0, 0.0));
             }
         }
-        // The uv set the material's textures read; glTF's (s, t) has t down the image,
-        // snell's v points up (textures/texture.h): v = 1 - t.
-        const int uvSet = materials->texCoordSet(p.material);
-        const std::string texcoord = "TEXCOORD_" + std::to_string(uvSet);
-        if (auto it = p.attributes.find(texcoord); it != p.attributes.end()) {
+        // The uv sets the material's textures read, only those (snell's set k is the k-th:
+        // MaterialReader::texCoordSets); glTF's (s, t) has t down the image, snell's v points
+        // up (textures/texture.h): v = 1 - t.
+        const std::vector<int> uvSets = materials->texCoordSets(p.material);
+        for (std::size_t k = 0; k < uvSets.size(); ++k) {
+            const std::string texcoord = "TEXCOORD_" + std::to_string(uvSets[k]);
+            const auto it = p.attributes.find(texcoord);
+            if (it == p.attributes.end()) {
+                if (uvSets[k] > 0)
+                    warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
+                         ": its material's textures read " + texcoord +
+                         ", which the primitive does not have; " +
+                         (k == 0 ? "the textures cannot be placed"
+                                 : "those textures are placed by the first set"));
+                if (k == 0) continue;
+                break;  // a missing further set: its textures read set 0 (textureLookupPoint)
+            }
             const std::vector<double> uvs = accessors.readFloats(it->second, {texcoord, where});
-            m.uvs.reserve(vertexCount);
+            std::vector<Vec2>& set = k == 0 ? m.uvs : m.extraUvs.emplace_back();
+            set.reserve(vertexCount);
             for (std::size_t i = 0; i < vertexCount; ++i)
-                m.uvs.push_back(Vec2(uvs[2 * i], 1.0 - uvs[2 * i + 1]));
-        } else if (uvSet > 0) {
-            warn("mesh \"" + meshLabel + "\" primitive " + std::to_string(primIndex) +
-                 ": its material's textures read " + texcoord +
-                 ", which the primitive does not have; the textures cannot be placed");
+                set.push_back(Vec2(uvs[2 * i], 1.0 - uvs[2 * i + 1]));
         }
         // COLOR_0's alpha is coverage under alphaMode BLEND and MASK only (glTF 2.0, "Alpha
         // Coverage"); OPAQUE ignores it, and so does MASK with a cutoff of 0.

@@ -69,11 +69,6 @@ TextureWrap wrapOf(int mode) {
     }
 }
 
-const char* wrapName(int mode) {
-    return mode == kClampToEdge ? "CLAMP_TO_EDGE"
-                                : (mode == kMirroredRepeat ? "MIRRORED_REPEAT" : "REPEAT");
-}
-
 // glTF's magnification and minification filters onto snell's one filter per texture: a
 // NEAREST magnification keeps texels sharp (Point); a mip-mapped or unspecified
 // minification is filtered over the pixel footprint (Trilinear, as viewers do with
@@ -187,13 +182,8 @@ int MaterialReader::addTexture(const TextureRef& ref, const std::string& origin,
             ? &model_.samplers[static_cast<std::size_t>(texture.sampler)]
             : nullptr;
     spec.filter = filterOf(sampler);
-    if (sampler) {
-        spec.wrap = wrapOf(sampler->wrapS);
-        if (wrapOf(sampler->wrapS) != wrapOf(sampler->wrapT))
-            warn(origin + ": sampler wrapS " + wrapName(sampler->wrapS) + " and wrapT " +
-                 wrapName(sampler->wrapT) +
-                 " differ; snell wraps both axes alike, using wrapS for both");
-    }
+    // wrapS acts along s = u, wrapT along t, which is v flipped (1 - t): the same axis.
+    if (sampler) spec.wrap = TextureWrapUv(wrapOf(sampler->wrapS), wrapOf(sampler->wrapT));
     if (ref.transform) {
         // KHR_texture_transform: uv_t = T R S uv in glTF's uv space (v down). In snell's
         // (u, 1 - v) space that is the scale S, the counter-clockwise rotation by the same
@@ -219,6 +209,10 @@ int MaterialReader::addTexture(const TextureRef& ref, const std::string& origin,
     if (ref.uvSet() < 0)
         warn(origin + ": texCoord " + std::to_string(ref.uvSet()) +
              " is not a uv set, the texture reads TEXCOORD_0");
+    // The mesh's sets are the material's (texCoordSets): this texture's position among them.
+    const auto set = std::find(currentUvSets_.begin(), currentUvSets_.end(),
+                               std::max(ref.uvSet(), 0));
+    spec.uvSet = set == currentUvSets_.end() ? 0 : static_cast<int>(set - currentUvSets_.begin());
     textures_.push_back(std::move(spec));
     return static_cast<int>(textures_.size()) - 1;
 }
@@ -251,33 +245,37 @@ void MaterialReader::readAlphaMode(const tinygltf::Material& g, const std::strin
     }
 }
 
-int MaterialReader::texCoordSet(int index) {
-    if (index < 0 || index >= static_cast<int>(model_.materials.size())) return 0;
+const std::vector<int>& MaterialReader::texCoordSets(int index) {
+    static const std::vector<int> kFirstSet = {0};
+    if (index < 0 || index >= static_cast<int>(model_.materials.size())) return kFirstSet;
     if (auto it = texCoordSets_.find(index); it != texCoordSets_.end()) return it->second;
     const tinygltf::Material& g = model_.materials[static_cast<std::size_t>(index)];
     const tinygltf::Value* transmission = extension(g.extensions, "KHR_materials_transmission");
+    // The normal map's set first: snell's set 0 carries the tangent frame relief reads.
     const std::vector<TextureRef> refs = {
+        TextureRef::of(g.normalTexture, "normalTexture"),
         TextureRef::of(g.pbrMetallicRoughness.baseColorTexture, "baseColorTexture"),
         TextureRef::of(g.pbrMetallicRoughness.metallicRoughnessTexture, "metallicRoughnessTexture"),
         TextureRef::of(g.emissiveTexture, "emissiveTexture"),
         TextureRef::of(g.occlusionTexture, "occlusionTexture"),
         TextureRef::of(transmission, "transmissionTexture")};
-    int set = -1;
+    std::vector<int> sets;
     for (const TextureRef& ref : refs) {
         if (ref.index < 0) continue;
         const int s = std::max(ref.uvSet(), 0);  // any TEXCOORD_n the file has
-        if (set < 0) {
-            set = s;
-        } else if (s != set) {
+        if (std::find(sets.begin(), sets.end(), s) != sets.end()) continue;
+        if (static_cast<int>(sets.size()) == kMaxUvSets) {
             warn("material \"" +
                  (g.name.empty() ? "materials[" + std::to_string(index) + "]" : g.name) +
-                 "\": its textures read different uv sets; snell keeps one per mesh, TEXCOORD_" +
-                 std::to_string(set) + " (the first textured slot's) for all");
-            break;
+                 "\": its textures read more than " + std::to_string(kMaxUvSets) +
+                 " uv sets; " + ref.slot + " (TEXCOORD_" + std::to_string(s) +
+                 ") is placed by TEXCOORD_" + std::to_string(sets[0]));
+            continue;
         }
+        sets.push_back(s);
     }
-    texCoordSets_[index] = std::max(set, 0);
-    return texCoordSets_[index];
+    if (sets.empty()) sets.push_back(0);
+    return texCoordSets_[index] = sets;
 }
 
 Material MaterialReader::convert(int index) {
@@ -298,6 +296,7 @@ Material MaterialReader::convert(int index) {
     // base colour: snell's choice, not from the glTF specification, which has no ambient term.
     m.local.ka = Color(0.1);
     if (!g) return m;
+    currentUvSets_ = texCoordSets(index);  // addTexture numbers the textures' uv sets by it
     m.doubleSided = g->doubleSided;
     auto* p = m.as<PbrMaterial>();
     const tinygltf::PbrMetallicRoughness& mr = g->pbrMetallicRoughness;

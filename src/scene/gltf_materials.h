@@ -43,9 +43,11 @@ class MaterialReader {
     // The snell material of glTF material `index`, or of the spec's default material (-1).
     Material convert(int index);
 
-    // Which TEXCOORD_n set the textures of material `index` read (0 without textures); when
-    // they ask for different sets, the base colour's wins, with a warning.
-    int texCoordSet(int index);
+    // The TEXCOORD_n sets the textures of material `index` read, in the order of snell's uv
+    // sets (TextureSpec::uvSet, Mesh::uvs then Mesh::extraUvs): the normal texture's first,
+    // then the others' in slot order; {0} without textures. At most kMaxUvSets: a texture
+    // asking for a further set is placed by the first, with a warning.
+    const std::vector<int>& texCoordSets(int index);
 
   private:
     struct TextureRef;  // a textureInfo of the file: index, texCoord, transform
@@ -60,7 +62,8 @@ class MaterialReader {
     std::vector<TextureSpec>& textures_;
     std::vector<std::string>& warnings_;
     std::map<int, std::shared_ptr<const std::string>> bufferViewImages_;
-    std::map<int, int> texCoordSets_;
+    std::map<int, std::vector<int>> texCoordSets_;
+    std::vector<int> currentUvSets_ = {0};  // texCoordSets of the material being converted
 };
 
 }  // namespace snell::gltf

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <ostream>
+#include <set>
 #include <sstream>
 
 #include "snell/core/error.h"
@@ -37,6 +38,7 @@ constexpr std::uint64_t kShadowTexelBytes = sizeof(float);
 
 struct GeometryCount {
     std::uint64_t vertices = 0, triangles = 0, spheres = 0;
+    std::uint64_t extraUvs = 0;  // uvs of the meshes' further sets (Mesh::extraUvs)
 };
 
 // Vertices and triangles of the scene's own meshes (already in memory).
@@ -47,6 +49,8 @@ GeometryCount sceneGeometry(const Scene& scene) {
             case ShapeType::Mesh:
                 count.vertices += object.mesh.positions.size();
                 count.triangles += object.mesh.triangles.size();
+                for (const std::vector<Vec2>& set : object.mesh.extraUvs)
+                    count.extraUvs += set.size();
                 break;
             case ShapeType::Box:
                 count.vertices += 8, count.triangles += 12;
@@ -126,13 +130,19 @@ MemoryEstimate estimateMemory(const Scene& scene, const RenderShape& shape) {
             break;
     }
 
-    // Textures, decoded when the scene was loaded: every level and the area tables.
+    // Textures, decoded when the scene was loaded: every level and the area tables, once per
+    // image however many textures share its texels (scene/scene_textures.h).
     std::uint64_t textureBytes = 0;
     int textureCount = 0;
-    for (const TextureSpec& spec : scene.textures)
-        if (spec.texels) textureBytes += spec.texels->bytes(), ++textureCount;
-    add("textures: " + std::to_string(textureCount) +
-            " decoded (4 floats a texel, mip levels, footprint tables), loaded",
+    std::set<const TexelPyramid*> counted;
+    for (const TextureSpec& spec : scene.textures) {
+        if (!spec.texels) continue;
+        ++textureCount;
+        if (counted.insert(spec.texels->texels().get()).second) textureBytes += spec.texels->bytes();
+    }
+    add("textures: " + std::to_string(textureCount) + " decoded, " +
+            std::to_string(counted.size()) +
+            " distinct images (4 floats a texel, mip levels, footprint tables), loaded",
         textureBytes, true);
 
     // Geometry: the scene's meshes, then the renderer's own copy.
@@ -140,8 +150,14 @@ MemoryEstimate estimateMemory(const Scene& scene, const RenderShape& shape) {
     add(perUnit("meshes", geometry.vertices, "vertices", kMeshVertexBytes,
                 "position, normal, uv; loaded") +
             " + " + std::to_string(geometry.triangles) + " triangles x " +
-            std::to_string(kTriangleIndexBytes) + " B",
-        geometry.vertices * kMeshVertexBytes + geometry.triangles * kTriangleIndexBytes, true);
+            std::to_string(kTriangleIndexBytes) + " B" +
+            (geometry.extraUvs > 0
+                 ? " + " + std::to_string(geometry.extraUvs) + " uvs of further sets x " +
+                       std::to_string(sizeof(Vec2)) + " B"
+                 : std::string()),
+        geometry.vertices * kMeshVertexBytes + geometry.triangles * kTriangleIndexBytes +
+            geometry.extraUvs * sizeof(Vec2),
+        true);
     if (shape.renderer == Renderer::Raster) {
         const std::uint64_t rings = static_cast<std::uint64_t>(shape.tessellation.sphereRings);
         const std::uint64_t segments =

@@ -101,6 +101,29 @@ const std::map<std::string, TextureFilter> kTextureFilters = {
     {"trilinear", TextureFilter::Trilinear},
     {"ewa", TextureFilter::Ewa}};
 
+// "wrap": one mode for both axes, or [u, v] (docs/scene-format.md, "textures").
+TextureWrapUv readWrap(ObjectReader& t, const TextureWrapUv& fallback) {
+    if (!t.has("wrap")) return fallback;
+    const std::map<std::string, TextureWrap> modes = {{"repeat", TextureWrap::Repeat},
+                                                      {"clamp", TextureWrap::Clamp},
+                                                      {"mirror", TextureWrap::Mirror}};
+    const json& value = t.raw("wrap");
+    if (!value.is_array()) return t.choice<TextureWrap>("wrap", fallback.u, modes);
+    if (value.size() != 2)
+        t.failAt("wrap", "expected one wrap mode or two [u, v], got " + describe(value));
+    TextureWrap axes[2];
+    for (std::size_t i = 0; i < 2; ++i) {
+        const json& mode = value[i];
+        const auto it = mode.is_string() ? modes.find(mode.get<std::string>()) : modes.end();
+        if (it == modes.end())
+            t.context().fail(t.pathOf("wrap") + "[" + std::to_string(i) + "]",
+                             "unknown wrap mode " + describe(mode) +
+                                 " (known: clamp, mirror, repeat)");
+        axes[i] = it->second;
+    }
+    return {axes[0], axes[1]};
+}
+
 // An image file texture's keys shared by material textures and the environment.
 void readTextureFile(ObjectReader& t, TextureSpec& spec) {
     if (!t.has("file")) t.fail("an image texture needs \"file\"");
@@ -138,19 +161,13 @@ TextureSpec readTexture(ObjectReader t, const std::string& origin, int channel =
     spec.uvOffset = readVec2(t, "uv_offset", spec.uvOffset, false, "a uv offset");
     if (spec.source == TextureSpec::Source::Image) {
         readTextureFile(t, spec);
-        spec.wrap = t.choice<TextureWrap>("wrap", spec.wrap,
-                                          {{"repeat", TextureWrap::Repeat},
-                                           {"clamp", TextureWrap::Clamp},
-                                           {"mirror", TextureWrap::Mirror}});
+        spec.wrap = readWrap(t, spec.wrap);
     } else {
         if (spec.source == TextureSpec::Source::Noise) json_detail::readNoiseTexture(t, spec);
         if (!spec.analytic()) {
             spec.filter = t.choice<TextureFilter>("filter", spec.filter, kTextureFilters);
             if (spec.source == TextureSpec::Source::Noise)
-                spec.wrap = t.choice<TextureWrap>("wrap", spec.wrap,
-                                                  {{"repeat", TextureWrap::Repeat},
-                                                   {"clamp", TextureWrap::Clamp},
-                                                   {"mirror", TextureWrap::Mirror}});
+                spec.wrap = readWrap(t, spec.wrap);
         }
         if (spec.source == TextureSpec::Source::Noise && !t.has("colors")) {
             t.finish();
@@ -743,7 +760,8 @@ Scene readScene(const json& root, const ParseContext& context, const SceneLoadOp
         ObjectReader e(context, r.raw("environment"), "environment");
         TextureSpec spec;
         spec.origin = "environment";
-        spec.wrap = TextureWrap::Clamp;  // v clamps at the poles; u is continuous at the seam
+        // u repeats across the seam (a footprint there reads both sides); v clamps at the poles.
+        spec.wrap = TextureWrapUv(TextureWrap::Repeat, TextureWrap::Clamp);
         readTextureFile(e, spec);
         EnvironmentMap environment;
         environment.intensity =

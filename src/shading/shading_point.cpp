@@ -47,6 +47,25 @@ void triangleSurfaceFrame(const TriangleAttributes& t, const Vec2& barycentric, 
     if (t.hasNormals)
         triangleDerivatives(t.normals[1] - t.normals[0], t.normals[2] - t.normals[0], duv1, duv2,
                             point.dndu, point.dndv);
+    // Further uv sets: their uv, and their derivative along dpdu and dpdv (set 0's du, dv),
+    // through the barycentrics of those directions in the triangle's plane.
+    point.uvSets = 1 + t.extraUvSets;
+    if (t.extraUvSets > 0) {
+        const Vec3 n = glm::cross(e1, e2);
+        const double invArea2 = 1.0 / glm::dot(n, n);
+        const auto barycentricOf = [&](const Vec3& d) {
+            return Vec2(glm::dot(glm::cross(d, e2), n), glm::dot(glm::cross(e1, d), n)) * invArea2;
+        };
+        const Vec2 alongU = barycentricOf(point.dpdu), alongV = barycentricOf(point.dpdv);
+        for (int k = 0; k < t.extraUvSets; ++k) {
+            const std::array<Vec2, 3>& uvs = t.extraUvs[static_cast<std::size_t>(k)];
+            const glm::dmat2 edges(uvs[1] - uvs[0], uvs[2] - uvs[0]);  // columns: d/db1, d/db2
+            ShadingPoint::ExtraUv& extra = point.extraUvs[static_cast<std::size_t>(k)];
+            extra.uv = b0 * uvs[0] + b1 * uvs[1] + b2 * uvs[2];
+            extra.fromUv0 = glm::dmat2(edges * alongU, edges * alongV);
+            if (!std::isfinite(invArea2)) extra.fromUv0 = glm::dmat2(0.0);
+        }
+    }
     point.hasTangent = t.hasTangents;
     if (t.hasTangents) {
         // The handedness is the first vertex's: a triangle's vertices agree unless it
@@ -55,6 +74,14 @@ void triangleSurfaceFrame(const TriangleAttributes& t, const Vec2& barycentric, 
         point.tangent = Vec4(tangent, t.tangents[0].w);
     }
     point.hasSurfaceFrame = true;
+}
+
+TextureUv textureLookupPoint(const ShadingPoint& point, int uvSet) {
+    if (uvSet <= 0 || uvSet >= point.uvSets) return {point.uv, point.footprint};
+    const ShadingPoint::ExtraUv& extra = point.extraUvs[static_cast<std::size_t>(uvSet - 1)];
+    TextureUv t{extra.uv, point.footprint};
+    for (Vec2& corner : t.footprint.corners) corner = extra.uv + extra.fromUv0 * (corner - point.uv);
+    return t;
 }
 
 void computeSurfaceFrame(const Object& object, const SurfaceHit& hit, ShadingPoint& point) {
@@ -93,7 +120,11 @@ void computeSurfaceFrame(const Object& object, const SurfaceHit& hit, ShadingPoi
             t.hasUvs = !m.uvs.empty();
             t.hasNormals = !m.normals.empty();
             t.hasTangents = !m.tangents.empty();
+            t.extraUvSets = std::min(static_cast<int>(m.extraUvs.size()), kMaxUvSets - 1);
             for (int k = 0; k < 3; ++k) {
+                for (int set = 0; set < t.extraUvSets; ++set)
+                    t.extraUvs[static_cast<std::size_t>(set)][static_cast<std::size_t>(k)] =
+                        m.extraUvs[static_cast<std::size_t>(set)][tri[k]];
                 t.positions[static_cast<std::size_t>(k)] = m.positions[tri[k]];
                 if (t.hasUvs) t.uvs[static_cast<std::size_t>(k)] = m.uvs[tri[k]];
                 if (t.hasNormals) t.normals[static_cast<std::size_t>(k)] = m.normals[tri[k]];

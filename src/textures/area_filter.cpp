@@ -191,9 +191,15 @@ class LineIntegral {
   public:
     static constexpr std::int64_t kRelativeCells = 8;
 
-    LineIntegral(const AreaTables::Strips& strips, const TexelImage& image, TextureWrap wrap,
-                 std::int64_t aRef, bool relative)
-        : strips_(strips), image_(image), wrap_(wrap), aRef_(aRef), relative_(relative) {}
+    // `alongWrap` extends each strip, `acrossWrap` the sequence of strips.
+    LineIntegral(const AreaTables::Strips& strips, const TexelImage& image, TextureWrap alongWrap,
+                 TextureWrap acrossWrap, std::int64_t aRef, bool relative)
+        : strips_(strips),
+          image_(image),
+          alongWrap_(alongWrap),
+          acrossWrap_(acrossWrap),
+          aRef_(aRef),
+          relative_(relative) {}
 
     Vec4 polygon(const Vec2* points, int count) const {
         Vec4 sum(0.0);
@@ -220,7 +226,8 @@ class LineIntegral {
             const double c0 = std::max(cLow, static_cast<double>(j));
             const double c1 = std::min(cHigh, static_cast<double>(j + 1));
             if (c1 <= c0) continue;
-            const StripLine line(strips_, image_, wrap_, wrapIndex(j, strips_.count, wrap_));
+            const StripLine line(strips_, image_, alongWrap_,
+                                 wrapIndex(j, strips_.count, acrossWrap_));
             sum += (sign * (c1 - c0)) * meanG(line, alongAt(c0), alongAt(c1));
         }
         return sum;
@@ -274,7 +281,7 @@ class LineIntegral {
 
     const AreaTables::Strips& strips_;
     const TexelImage& image_;
-    TextureWrap wrap_;
+    TextureWrap alongWrap_, acrossWrap_;
     std::int64_t aRef_;
     bool relative_;
 };
@@ -315,7 +322,7 @@ std::size_t AreaTables::bytes() const {
     return (rows_.g.size() + rows_.h.size() + columns_.g.size() + columns_.h.size()) * sizeof(Vec4);
 }
 
-std::optional<Vec4> AreaTables::average(const TexelImage& image, TextureWrap wrap,
+std::optional<Vec4> AreaTables::average(const TexelImage& image, const TextureWrapUv& wrap,
                                         const std::array<Vec2, 4>& corners) const {
     Vec2 low = corners[0], high = corners[0];
     for (const Vec2& c : corners) {
@@ -332,11 +339,14 @@ std::optional<Vec4> AreaTables::average(const TexelImage& image, TextureWrap wra
     const bool byRows = extent.y <= 4.0 * extent.x;
     const Strips& strips = byRows ? rows_ : columns_;
     if ((byRows ? extent.y : extent.x) > kMaxStrips) return std::nullopt;
+    // Rows run along u (x), columns along v (y).
+    const TextureWrap alongWrap = byRows ? wrap.u : wrap.v;
+    const TextureWrap acrossWrap = byRows ? wrap.v : wrap.u;
 
     // Move the quad by whole periods of the wrap so that it starts in the first period: the
     // texture there is the same, and G and H stay small.
-    const double alongPeriod = periodOf(strips.length, wrap);
-    const double acrossPeriod = periodOf(strips.count, wrap);
+    const double alongPeriod = periodOf(strips.length, alongWrap);
+    const double acrossPeriod = periodOf(strips.count, acrossWrap);
     const double alongLow = byRows ? low.x : low.y, acrossLow = byRows ? low.y : low.x;
     const double alongShift =
         alongPeriod > 0.0 ? std::floor(alongLow / alongPeriod) * alongPeriod : 0.0;
@@ -350,7 +360,7 @@ std::optional<Vec4> AreaTables::average(const TexelImage& image, TextureWrap wra
     }
     const auto aRef = static_cast<std::int64_t>(std::floor(alongLow - alongShift));
     const double alongExtent = byRows ? extent.x : extent.y;
-    const LineIntegral integral(strips, image, wrap, aRef,
+    const LineIntegral integral(strips, image, alongWrap, acrossWrap, aRef,
                                 alongExtent <= LineIntegral::kRelativeCells - 1);
 
     // A bow tie (opposite edges crossing, as when the pixel straddles a horizon or a fold):

@@ -30,7 +30,7 @@ class AreaTables {
     // nullopt when the quad has no area to speak of (the caller point-samples), or would
     // need more than kMaxStrips texel strips (it would take seconds; the caller
     // point-samples too).
-    std::optional<Vec4> average(const TexelImage& image, TextureWrap wrap,
+    std::optional<Vec4> average(const TexelImage& image, const TextureWrapUv& wrap,
                                 const std::array<Vec2, 4>& corners) const;
 
     std::size_t bytes() const;

@@ -71,7 +71,7 @@ const std::array<double, kWeightTableSize>& ewaWeights() {
 
 // EWA over one level; `major`, `minor` are the ellipse's half-axes in level-0 texels (y down).
 Vec4 ewaLevel(const std::vector<TexelImage>& levels, int level, const Vec2& uv, Vec2 major,
-              Vec2 minor, TextureWrap wrap) {
+              Vec2 minor, const TextureWrapUv& wrap) {
     if (level >= static_cast<int>(levels.size()) - 1) return texelAt(levels.back(), 0, 0);
     const TexelImage& image = levels[level];
     const Vec2 toLevel(static_cast<double>(image.width) / levels[0].width,
@@ -135,7 +135,7 @@ void appendMipLevels(std::vector<TexelImage>& levels) {
 }
 
 Vec4 trilinearSample(const std::vector<TexelImage>& levels, const Vec2& uv, const Vec2& a,
-                     const Vec2& b, TextureWrap wrap) {
+                     const Vec2& b, const TextureWrapUv& wrap) {
     const double w = levels[0].width, h = levels[0].height;
     const double width = 2.0 * std::max({std::abs(a.x) * w, std::abs(a.y) * h, std::abs(b.x) * w,
                                          std::abs(b.y) * h});
@@ -150,7 +150,7 @@ Vec4 trilinearSample(const std::vector<TexelImage>& levels, const Vec2& uv, cons
 }
 
 Vec4 ewaSample(const std::vector<TexelImage>& levels, const Vec2& uv, const Vec2& a, const Vec2& b,
-               TextureWrap wrap) {
+               const TextureWrapUv& wrap) {
     const double w = levels[0].width, h = levels[0].height;
     Vec2 major(a.x * w, -a.y * h), minor(b.x * w, -b.y * h);  // texel space, y down
     if (glm::dot(major, major) < glm::dot(minor, minor)) std::swap(major, minor);

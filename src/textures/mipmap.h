@@ -24,14 +24,14 @@ void appendMipLevels(std::vector<TexelImage>& levels);
 // width = 2 max(|a_x| W, |a_y| H, |b_x| W, |b_y| H) (pbrt-v4's MIPMap::Filter, with the
 // width measured in level-0 texels per axis so that non-square images choose right).
 Vec4 trilinearSample(const std::vector<TexelImage>& levels, const Vec2& uv, const Vec2& a,
-                     const Vec2& b, TextureWrap wrap);
+                     const Vec2& b, const TextureWrapUv& wrap);
 
 // EWA: an elliptical Gaussian, exp(-2 r^2) - exp(-2) for r < 1, over the ellipse spanned by
 // a and b (plus one texel of reconstruction filter), in the two levels around log2 of the
 // minor axis in texels; axes longer than kMaxAnisotropy times the minor one are clamped by
 // lengthening the minor axis.
 Vec4 ewaSample(const std::vector<TexelImage>& levels, const Vec2& uv, const Vec2& a, const Vec2& b,
-               TextureWrap wrap);
+               const TextureWrapUv& wrap);
 
 inline constexpr double kMaxAnisotropy = 8.0;  // pbrt-v4's default
 

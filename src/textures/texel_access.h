@@ -47,14 +47,14 @@ inline Vec4 texelAt(const TexelImage& image, int column, int row) {
     return {t[0], t[1], t[2], t[3]};
 }
 
-// Texel of cell (i, r) after wrapping.
+// Texel of cell (i, r) after wrapping: columns by the u mode, rows by the v mode.
 inline Vec4 wrappedTexel(const TexelImage& image, std::int64_t i, std::int64_t r,
-                         TextureWrap wrap) {
-    return texelAt(image, wrapIndex(i, image.width, wrap), wrapIndex(r, image.height, wrap));
+                         const TextureWrapUv& wrap) {
+    return texelAt(image, wrapIndex(i, image.width, wrap.u), wrapIndex(r, image.height, wrap.v));
 }
 
 // The point filter: the texel whose half-open cell contains uv (texture.h).
-inline Vec4 pointSample(const TexelImage& image, const Vec2& uv, TextureWrap wrap) {
+inline Vec4 pointSample(const TexelImage& image, const Vec2& uv, const TextureWrapUv& wrap) {
     return wrappedTexel(image, cellOf(uv.x * image.width), cellOf((1.0 - uv.y) * image.height),
                         wrap);
 }
@@ -63,7 +63,7 @@ inline Vec4 pointSample(const TexelImage& image, const Vec2& uv, TextureWrap wra
 // upper and the lower row), then one blend of the two results in y. In texel space the
 // centres sit at half-integers, so the blend weights are the fractional parts of
 // (x - 0.5, y - 0.5).
-inline Vec4 bilinearSample(const TexelImage& image, const Vec2& uv, TextureWrap wrap) {
+inline Vec4 bilinearSample(const TexelImage& image, const Vec2& uv, const TextureWrapUv& wrap) {
     const double x = uv.x * image.width - 0.5;
     const double y = (1.0 - uv.y) * image.height - 0.5;
     const std::int64_t i = cellOf(x), r = cellOf(y);

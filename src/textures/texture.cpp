@@ -72,41 +72,51 @@ TexelImage loadTexelImage(const std::string& path, TextureColorspace colorspace,
     return image;
 }
 
-ImageTexture::ImageTexture(TexelImage image, TextureWrap wrap, bool mipmaps) : wrap_(wrap) {
+TexelPyramid::TexelPyramid(TexelImage image, bool mipmaps, bool withAreaTables) {
     SNELL_CHECK(image.width > 0 && image.height > 0);
     SNELL_CHECK(image.rgba.size() == 4 * static_cast<std::size_t>(image.width) * image.height);
-    levels_.push_back(std::move(image));
-    areaTables_ = std::make_shared<const texture_detail::AreaTables>(levels_[0]);
-    if (mipmaps) texture_detail::appendMipLevels(levels_);
+    levels.push_back(std::move(image));
+    if (withAreaTables)
+        areaTables = std::make_shared<const texture_detail::AreaTables>(levels[0]);
+    if (mipmaps) texture_detail::appendMipLevels(levels);
+}
+
+bool TexelPyramid::hasMipmaps() const {
+    return levels.size() > 1 || (levels[0].width == 1 && levels[0].height == 1);
+}
+
+std::size_t TexelPyramid::bytes() const {
+    std::size_t sum = areaTables ? areaTables->bytes() : 0;
+    for (const TexelImage& level : levels) sum += level.rgba.size() * sizeof(float);
+    return sum;
+}
+
+ImageTexture::ImageTexture(TexelImage image, TextureWrapUv wrap, bool mipmaps)
+    : ImageTexture(std::make_shared<const TexelPyramid>(std::move(image), mipmaps, true), wrap) {}
+
+ImageTexture::ImageTexture(std::shared_ptr<const TexelPyramid> texels, TextureWrapUv wrap)
+    : wrap_(wrap), texels_(std::move(texels)) {
+    SNELL_CHECK(texels_);
 }
 
 Color ImageTexture::texel(std::int64_t column, std::int64_t row) const {
-    const Vec4 t = texture_detail::wrappedTexel(levels_[0], column, row, wrap_);
+    const Vec4 t = texture_detail::wrappedTexel(texels_->levels[0], column, row, wrap_);
     return {t.r, t.g, t.b};
 }
 
 int ImageTexture::width() const {
-    return levels_[0].width;
+    return texels_->levels[0].width;
 }
 
 int ImageTexture::height() const {
-    return levels_[0].height;
-}
-
-bool ImageTexture::hasMipmaps() const {
-    return levels_.size() > 1 || (levels_[0].width == 1 && levels_[0].height == 1);
-}
-
-std::size_t ImageTexture::bytes() const {
-    std::size_t sum = areaTables_ ? areaTables_->bytes() : 0;
-    for (const TexelImage& level : levels_) sum += level.rgba.size() * sizeof(float);
-    return sum;
+    return texels_->levels[0].height;
 }
 
 Vec4 ImageTexture::filtered(const Vec2& uv, const UvFootprint& footprint,
                             TextureFilter filter) const {
     using namespace texture_detail;
-    const TexelImage& image = levels_[0];
+    const std::vector<TexelImage>& levels = texels_->levels;
+    const TexelImage& image = levels[0];
     if (filter == TextureFilter::Point) return pointSample(image, uv, wrap_);
     if (filter == TextureFilter::Bilinear || !footprint.valid)
         return bilinearSample(image, uv, wrap_);
@@ -117,7 +127,9 @@ Vec4 ImageTexture::filtered(const Vec2& uv, const UvFootprint& footprint,
                 const Vec2& c = footprint.corners[i];
                 corners[i] = Vec2(c.x * image.width, (1.0 - c.y) * image.height);
             }
-            if (const auto mean = areaTables_->average(image, wrap_, corners)) return *mean;
+            SNELL_CHECK_MSG(hasAreaTables(), "footprint filtering needs the area tables");
+            if (const auto mean = texels_->areaTables->average(image, wrap_, corners))
+                return *mean;
             return pointSample(image, uv, wrap_);  // no area: the texel at the point
         }
         case TextureFilter::Trilinear:
@@ -125,8 +137,8 @@ Vec4 ImageTexture::filtered(const Vec2& uv, const UvFootprint& footprint,
             SNELL_CHECK_MSG(hasMipmaps(), "trilinear and EWA filtering need the mip pyramid");
             Vec2 a, b;
             footprintAxes(footprint, a, b);
-            return filter == TextureFilter::Trilinear ? trilinearSample(levels_, uv, a, b, wrap_)
-                                                      : ewaSample(levels_, uv, a, b, wrap_);
+            return filter == TextureFilter::Trilinear ? trilinearSample(levels, uv, a, b, wrap_)
+                                                      : ewaSample(levels, uv, a, b, wrap_);
         }
         case TextureFilter::Point:
         case TextureFilter::Bilinear:
@@ -172,6 +184,11 @@ const char* toString(TextureWrap wrap) {
             return "mirror";
     }
     return "?";
+}
+
+std::string toString(const TextureWrapUv& wrap) {
+    if (wrap.u == wrap.v) return toString(wrap.u);
+    return std::string(toString(wrap.u)) + ", " + toString(wrap.v);
 }
 
 std::string toString(const ImageTexture& texture) {

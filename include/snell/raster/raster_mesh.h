@@ -37,6 +37,7 @@ struct RasterMesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;  // per vertex, unit
     std::vector<Vec2> uvs;      // per vertex, the shape's parameterisation; empty if it has none
+    std::vector<std::vector<Vec2>> extraUvs;  // per vertex, as Mesh::extraUvs
     // per vertex, as Mesh::tangents (normal maps); empty unless the mesh has them
     std::vector<Vec4> tangents;
     std::vector<Color> colors;  // per vertex, Mesh::colors; empty if it has none
@@ -48,12 +49,13 @@ struct RasterMesh {
 // FromMesh). Vertices at the same position are welded first, so a mesh that repeats
 // vertices still averages across its faces; a face contributes to a corner only when
 // its normal is within `creaseAngle` of that corner's face, so box edges stay sharp.
-// The result has one vertex per distinct (position, normal, uv, colour); `uvs` and `colors`
-// (one per position, or empty) are carried to the vertices.
+// The result has one vertex per distinct (position, normal, uvs, colour); `uvs`, `extraUvs`
+// and `colors` (one per position, or empty) are carried to the vertices.
 RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                                 const std::vector<glm::uvec3>& triangles, VertexNormals weighting,
                                 double creaseAngle, const std::vector<Vec2>& uvs = {},
-                                const std::vector<Color>& colors = {});
+                                const std::vector<Color>& colors = {},
+                                const std::vector<std::vector<Vec2>>& extraUvs = {});
 
 // Whether every edge (after welding equal positions) is shared by exactly two faces
 // that traverse it in opposite directions.

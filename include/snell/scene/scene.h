@@ -52,6 +52,9 @@ struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;  // per vertex, optional (empty: flat faces)
     std::vector<Vec2> uvs;      // per vertex, optional
+    // uv sets 1, 2, ... (TextureSpec::uvSet), each one per vertex (also when `uvs` is
+    // empty): only the sets the material's textures read (at most kMaxUvSets - 1), usually none
+    std::vector<std::vector<Vec2>> extraUvs;
     // Per vertex, optional, as glTF's TANGENT: xyz the unit tangent along increasing u, w = +-1
     // the handedness, bitangent = w cross(normal, tangent) along increasing v. Normal maps
     // read them (shading/relief.h); scene/mesh_tangents.h makes them from the uvs.

@@ -45,6 +45,15 @@ struct ShadingPoint {
     Vec3 nsBase{0.0};
     bool bumped = false;
     UvFootprint footprint;
+    // uv sets after the first (Mesh::extraUvs), set only with the surface frame: set k's uv
+    // at the point and its derivative with respect to set 0's, d(uv_k) = fromUv0 d(uv), which
+    // maps the footprint (textureLookupPoint).
+    struct ExtraUv {
+        Vec2 uv{0.0};
+        glm::dmat2 fromUv0{1.0};
+    };
+    std::array<ExtraUv, kMaxUvSets - 1> extraUvs{};
+    int uvSets = 1;  // sets with a uv here: 1 + those of extraUvs filled
     double featureSize = 0.0;  // size of the primitive, metres (ray offsets)
     double clearance = 0.0;    // SurfaceHit::clearance: coincident surfaces in front of p
     int object = -1;
@@ -85,10 +94,21 @@ inline ShadingPoint makeShadingPoint(const Scene& scene, const SurfaceHit& hit, 
     return s;
 }
 
+// The uv and footprint a texture reads at a point: those of its uv set (TextureSpec::uvSet),
+// set 0's when the point has no such set.
+struct TextureUv {
+    Vec2 uv;
+    UvFootprint footprint;
+};
+TextureUv textureLookupPoint(const ShadingPoint& point, int uvSet);
+
 // One triangle of a mesh as the surface frame needs it.
 struct TriangleAttributes {
     std::array<Vec3, 3> positions{};
     std::array<Vec2, 3> uvs{};  // unused when !hasUvs: uv is then the barycentrics (b1, b2)
+    // the mesh's further uv sets (Mesh::extraUvs), `extraUvSets` of them
+    std::array<std::array<Vec2, 3>, kMaxUvSets - 1> extraUvs{};
+    int extraUvSets = 0;
     std::array<Vec3, 3> normals{};
     std::array<Vec4, 3> tangents{};
     bool hasUvs = false, hasNormals = false, hasTangents = false;

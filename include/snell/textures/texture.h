@@ -7,8 +7,8 @@
 // row 0 of an image file is at the top (v = 1): texel (column i, row r) of a W x H image
 // covers u in [i/W, (i+1)/W) and v in (1 - (r+1)/H, 1 - r/H], its centre at
 // ((i + 0.5)/W, 1 - (r + 0.5)/H). Bilinear interpolation is between texel centres. Outside
-// [0, 1)^2 the wrap mode maps coordinates back (repeat, clamp to the edge texels, or mirror
-// every other period). Texel values are linear RGB (and alpha, 1 when the file has none),
+// [0, 1)^2 the wrap modes map coordinates back (repeat, clamp to the edge texels, or mirror
+// every other period), each axis by its own mode (TextureWrapUv: glTF's wrapS and wrapT). Texel values are linear RGB (and alpha, 1 when the file has none),
 // colour not premultiplied by alpha unless the file stores it so (EXR).
 #include <cstddef>
 #include <cstdint>
@@ -35,6 +35,19 @@ enum class TextureFilter {
 };
 
 enum class TextureWrap { Repeat, Clamp, Mirror };
+
+// The wrap mode of each axis of texture space: u (along a texel row, glTF's wrapS) and v
+// (along a column, glTF's wrapT).
+struct TextureWrapUv {
+    TextureWrap u = TextureWrap::Repeat;
+    TextureWrap v = TextureWrap::Repeat;
+
+    constexpr TextureWrapUv() = default;
+    // Both axes alike (a scene file's one-word "wrap"); implicit, as one mode means both.
+    constexpr TextureWrapUv(TextureWrap both) : u(both), v(both) {}
+    constexpr TextureWrapUv(TextureWrap uAxis, TextureWrap vAxis) : u(uAxis), v(vAxis) {}
+    bool operator==(const TextureWrapUv&) const = default;
+};
 
 enum class TextureColorspace {
     Srgb,    // 8- and 16-bit files: decoded from sRGB to linear
@@ -65,15 +78,37 @@ TexelImage loadTexelImage(const std::string& path, TextureColorspace colorspace,
 // srgb for 8- and 16-bit integer files, linear for float files.
 TextureColorspace textureColorspaceFor(const std::string& path);
 
+// The decoded texels of one image: level 0, the mip levels after it when they were built,
+// and the area filter's tables. Immutable once built, so every ImageTexture that reads the
+// same image with the same colour space shares one (scene/scene_textures.h).
+struct TexelPyramid {
+    // `mipmaps`: build the pyramid that Trilinear and Ewa need; `areaTables`: the prefix
+    // sums that Footprint needs (the plan asks for each only when a texture in use reads it:
+    // scene/scene_textures.h).
+    TexelPyramid(TexelImage image, bool mipmaps, bool areaTables);
+
+    std::vector<TexelImage> levels;  // level 0 = the image; the mip pyramid after it
+    std::shared_ptr<const texture_detail::AreaTables> areaTables;  // null unless asked for
+
+    // A 1 x 1 image is its own pyramid: true for it either way.
+    bool hasMipmaps() const;
+    bool hasAreaTables() const { return areaTables != nullptr; }
+    std::size_t bytes() const;  // texels of every level held, and the area filter's tables
+};
+
+// An image as one texture reads it: shared texels and this texture's own wrap modes.
 class ImageTexture {
   public:
-    // `mipmaps`: build the pyramid that Trilinear and Ewa need (the plan asks only when a
-    // material uses one of them).
-    ImageTexture(TexelImage image, TextureWrap wrap, bool mipmaps);
+    // New texels from `image`, with the area tables (every filter can read it) and the mip
+    // pyramid when `mipmaps`.
+    ImageTexture(TexelImage image, TextureWrapUv wrap, bool mipmaps);
+    // Texels another texture already holds.
+    ImageTexture(std::shared_ptr<const TexelPyramid> texels, TextureWrapUv wrap);
 
     // The filtered value at `uv` (texture space); `footprint` corners are in the same
     // space. Without a valid footprint every filter but Point and Bilinear falls back to
-    // Bilinear. Trilinear and Ewa need the pyramid (a CHECK otherwise).
+    // Bilinear. Trilinear and Ewa need the pyramid, Footprint the area tables (a CHECK
+    // otherwise).
     Color lookup(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
     // The same for the alpha channel (decal opacity).
     double lookupAlpha(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
@@ -84,22 +119,23 @@ class ImageTexture {
 
     int width() const;
     int height() const;
-    TextureWrap wrap() const { return wrap_; }
-    // A 1 x 1 image is its own pyramid: true for it either way.
-    bool hasMipmaps() const;
-    std::size_t bytes() const;  // texels of every level held, and the area filter's tables
+    TextureWrapUv wrap() const { return wrap_; }
+    bool hasMipmaps() const { return texels_->hasMipmaps(); }
+    bool hasAreaTables() const { return texels_->hasAreaTables(); }
+    std::size_t bytes() const { return texels_->bytes(); }  // of the shared texels
+    const std::shared_ptr<const TexelPyramid>& texels() const { return texels_; }
 
   private:
     Vec4 filtered(const Vec2& uv, const UvFootprint& footprint, TextureFilter filter) const;
 
-    TextureWrap wrap_;
-    std::vector<TexelImage> levels_;  // level 0 = the image; the mip pyramid after it
-    // Immutable once built, so copies of the texture share it.
-    std::shared_ptr<const texture_detail::AreaTables> areaTables_;
+    TextureWrapUv wrap_;
+    std::shared_ptr<const TexelPyramid> texels_;
 };
 
 const char* toString(TextureFilter);
 const char* toString(TextureWrap);
+// "repeat" when both axes agree, else "repeat, clamp" (u, then v).
+std::string toString(const TextureWrapUv&);
 // "ImageTexture 512x256 repeat, mip-mapped, 3.1 MB": for logs and failing tests.
 std::string toString(const ImageTexture& texture);
 

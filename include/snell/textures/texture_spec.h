@@ -25,6 +25,10 @@
 
 namespace snell {
 
+// The uv sets a surface point carries at most: 2, as glTF asks of viewers (its TEXCOORD_0 and
+// TEXCOORD_1, or whichever two sets one material's textures read).
+inline constexpr int kMaxUvSets = 2;
+
 struct TextureSpec {
     enum class Source { Image, Checker, Noise };
     Source source = Source::Image;
@@ -34,9 +38,13 @@ struct TextureSpec {
     NoiseParameters noise;                                   // Noise
     std::array<int, 2> bake{0, 0};  // Noise: texels W, H of the baked grid; 0: analytic
     TextureFilter filter = TextureFilter::Bilinear;
-    TextureWrap wrap = TextureWrap::Repeat;
+    TextureWrapUv wrap;  // per axis; repeat by default
     Vec2 uvScale{1.0}, uvOffset{0.0};
     double uvRotation = 0.0;  // radians, counter-clockwise in (u, v) (KHR_texture_transform)
+    // Which of the surface's uv sets places it: 0 is ShadingPoint::uv (Mesh::uvs), k > 0 a
+    // mesh's further set Mesh::extraUvs[k - 1] (glTF's texCoord: docs/gltf.md). A surface
+    // without set k reads set 0. Relief textures read set 0 (their tangent frame's).
+    int uvSet = 0;
     // -1: the texture is a colour; 0..3: a scalar key reads this channel (R, G, B, A) of it,
     // as a grey colour (glTF packs metallic in B, roughness in G, occlusion in R).
     int channel = -1;
@@ -54,6 +62,7 @@ struct TextureSpec {
     bool needsMipmaps() const {
         return !analytic() && (filter == TextureFilter::Trilinear || filter == TextureFilter::Ewa);
     }
+    bool needsAreaTables() const { return !analytic() && filter == TextureFilter::Footprint; }
     // Analytic noise reads the footprint to band-limit itself.
     bool needsFootprint() const {
         return analytic() || (filter != TextureFilter::Point && filter != TextureFilter::Bilinear);

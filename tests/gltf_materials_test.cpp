@@ -207,6 +207,48 @@ TEST_F(GltfMaterials, TextureSettingsTestWrapsEachAxisByItsSampler) {
     EXPECT_EQ(images.size(), file["images"].size());
 }
 
+// TextureSettingsTest rendered: each of its six wrap-mode quads shows a green tick when the
+// sampler's wrapS and wrapT are both honoured and a red cross or square when not (the asset's
+// own pass criterion, its README). Points spread over each quad, projected to pixels: some
+// green, none red.
+TEST_F(GltfMaterials, TextureSettingsTestShowsTheWrapModesPassing) {
+    const GltfImport imported =
+        importGltfScene(kAssets + "TextureSettingsTest/glTF/TextureSettingsTest.gltf");
+    Scene scene = imported.scene;
+    scene.camera.width = 640;
+    scene.camera.height = 480;
+    const Image image = test::renderWhittedScene(scene, 1);
+    const ProjectiveCamera camera(scene.camera);
+    int quads = 0;
+    for (const Object& object : scene.objects) {
+        if (object.name.rfind("TextureMirror", 0) != 0 &&
+            object.name.rfind("TextureRepeat", 0) != 0 && object.name.rfind("TextureClamp", 0) != 0)
+            continue;
+        ++quads;
+        const Mesh& mesh = object.mesh;
+        int green = 0, red = 0;
+        for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+            const glm::uvec3 tri = mesh.triangles[t];
+            for (int i = 0; i < 200; ++i) {
+                SampleStream stream(17, t, static_cast<std::uint64_t>(i));
+                double b1 = stream.next(), b2 = stream.next();
+                if (b1 + b2 > 1.0) b1 = 1.0 - b1, b2 = 1.0 - b2;
+                const Vec3 p = (1.0 - b1 - b2) * mesh.positions[tri.x] +
+                               b1 * mesh.positions[tri.y] + b2 * mesh.positions[tri.z];
+                const Vec2 pixel = project(camera, p);
+                const int x = static_cast<int>(pixel.x), y = static_cast<int>(pixel.y);
+                ASSERT_TRUE(x >= 0 && y >= 0 && x < image.width && y < image.height);
+                const Color c = image.at(x, y);
+                green += c.g > 0.1 && c.g > 3.0 * c.r;
+                red += c.r > 0.1 && c.r > 3.0 * c.g;
+            }
+        }
+        EXPECT_GT(green, 20) << object.name;
+        EXPECT_EQ(red, 0) << object.name;
+    }
+    EXPECT_EQ(quads, 6);
+}
+
 // BoxVertexColors (no material: the spec's default, metallic 1, roughness 1, base colour 1):
 // on its front face the rendered colour is one lighting factor times the interpolated
 // vertex colour, channel by channel (a white light, F ~ f0 = the colour near normal view).

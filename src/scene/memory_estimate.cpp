@@ -138,7 +138,8 @@ MemoryEstimate estimateMemory(const Scene& scene, const RenderShape& shape) {
     for (const TextureSpec& spec : scene.textures) {
         if (!spec.texels) continue;
         ++textureCount;
-        if (counted.insert(spec.texels->texels().get()).second) textureBytes += spec.texels->bytes();
+        if (counted.insert(spec.texels->texels().get()).second)
+            textureBytes += spec.texels->bytes();
     }
     add("textures: " + std::to_string(textureCount) + " decoded, " +
             std::to_string(counted.size()) +

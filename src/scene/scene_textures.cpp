@@ -84,8 +84,8 @@ void decodeTextures(Scene& scene) {
             auto& texels = decoded[key];
             if (!texels) {
                 try {
-                    texels =
-                        buildTexels(loadTexelImage(t.file, t.colorspace, t.encoded.get()), needs[key]);
+                    texels = buildTexels(loadTexelImage(t.file, t.colorspace, t.encoded.get()),
+                                         needs[key]);
                 } catch (const UserError& e) {
                     throw UserError(SourceLocation{scene.source, t.origin, 0, 0}, e.what());
                 }

@@ -80,7 +80,8 @@ TextureUv textureLookupPoint(const ShadingPoint& point, int uvSet) {
     if (uvSet <= 0 || uvSet >= point.uvSets) return {point.uv, point.footprint};
     const ShadingPoint::ExtraUv& extra = point.extraUvs[static_cast<std::size_t>(uvSet - 1)];
     TextureUv t{extra.uv, point.footprint};
-    for (Vec2& corner : t.footprint.corners) corner = extra.uv + extra.fromUv0 * (corner - point.uv);
+    for (Vec2& corner : t.footprint.corners)
+        corner = extra.uv + extra.fromUv0 * (corner - point.uv);
     return t;
 }
 

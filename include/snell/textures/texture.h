@@ -8,8 +8,9 @@
 // covers u in [i/W, (i+1)/W) and v in (1 - (r+1)/H, 1 - r/H], its centre at
 // ((i + 0.5)/W, 1 - (r + 0.5)/H). Bilinear interpolation is between texel centres. Outside
 // [0, 1)^2 the wrap modes map coordinates back (repeat, clamp to the edge texels, or mirror
-// every other period), each axis by its own mode (TextureWrapUv: glTF's wrapS and wrapT). Texel values are linear RGB (and alpha, 1 when the file has none),
-// colour not premultiplied by alpha unless the file stores it so (EXR).
+// every other period), each axis by its own mode (TextureWrapUv: glTF's wrapS and wrapT).
+// Texel values are linear RGB (and alpha, 1 when the file has none), colour not
+// premultiplied by alpha unless the file stores it so (EXR).
 #include <cstddef>
 #include <cstdint>
 #include <memory>

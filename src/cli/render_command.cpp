@@ -144,6 +144,7 @@ int runMonteCarloRender(const RenderArgs& args, const Scene& scene,
     options.sampler = args.sampler.empty()      ? scene.camera.sampler
                       : args.sampler == "sobol" ? SamplerType::Sobol
                                                 : SamplerType::Independent;
+    if (args.emitterSampling == "mis-all") options.path.emitters = EmitterSampling::MisEveryVertex;
     if (args.emitterSampling == "light") options.path.emitters = EmitterSampling::LightsOnly;
     if (args.emitterSampling == "bsdf") options.path.emitters = EmitterSampling::BsdfOnly;
     const bool openEnded = args.timeLimit > 0.0 || args.targetError > 0.0;
@@ -447,9 +448,11 @@ Command addRenderCommand(CLI::App& app) {
     sub->add_flag("--adaptive", args->adaptive,
                   "mc: more samples where the per-pixel variance is largest");
     sub->add_option("--emitter-sampling", args->emitterSampling,
-                    "mc: how emitters are found: mis (light and BSDF samples, power heuristic; "
-                    "the default), light or bsdf (one technique alone, for comparisons)")
-        ->check(CLI::IsMember({"mis", "light", "bsdf"}));
+                    "mc: how emitters are found: mis (light and BSDF samples, power heuristic, "
+                    "except where a narrow lobe leaves a large emitter to the BSDF sample; the "
+                    "default), mis-all (both at every vertex), light or bsdf (one technique "
+                    "alone, for comparisons)")
+        ->check(CLI::IsMember({"mis", "mis-all", "light", "bsdf"}));
     sub->add_option("--sampler", args->sampler,
                     "mc: where each path's numbers come from: sobol (Owen-scrambled Sobol, "
                     "stratified; the default) or independent (white noise); overrides the "

@@ -38,6 +38,15 @@ std::shared_ptr<const LatLongDistribution> environmentDistribution(const Scene& 
     return std::make_shared<const LatLongDistribution>(luminanceOf, w, h);
 }
 
+// A surface that reflects nothing: the local model with ka = kd = ks = kr = 0 (the usual
+// emitter, emission alone). Its light samples and its BSDF sample would all give 0, so the
+// path ends after its emission with the same value, sooner (docs/performance.md).
+bool reflectsNothing(const Bsdf& bsdf) {
+    const auto* phong = std::get_if<PhongBsdf>(&bsdf);
+    return phong && phong->local.ka == Color(0.0) && phong->local.kd == Color(0.0) &&
+           !(phong->local.ks > 0.0) && phong->kr == Color(0.0);
+}
+
 }  // namespace
 
 PathTracer::PathTracer(const Scene& scene, const Accel& accel, const PathOptions& options)
@@ -58,6 +67,7 @@ PathTracer::PathTracer(const Scene& scene, const Accel& accel, const PathOptions
         areaLightOf_[static_cast<std::size_t>(areaLights_[i].light().object)] = static_cast<int>(i);
     if (options_.emitters == EmitterSampling::BsdfOnly) areaLights_.clear();
     if (areaLights_.empty()) return;
+    for (const AreaLightSampler& light : areaLights_) emitterExtents_.emplace_back(light);
     std::vector<double> power;
     for (const AreaLightSampler& light : areaLights_) {
         const Object& object = scene.objects[static_cast<std::size_t>(light.light().object)];
@@ -166,27 +176,38 @@ bool PathTracer::emitterBehindItself(const ShadingPoint& point,
     return false;
 }
 
-Color PathTracer::areaLights(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
-                             const ShadowOrigins& origins, SampleStream& stream,
+bool PathTracer::leftToBsdfSample(int light, const Vec3& from, double lobe) const {
+    return options_.emitters == EmitterSampling::Mis &&
+           bsdfSampleSuffices(lobe, emitterExtents_[static_cast<std::size_t>(light)], from);
+}
+
+Color PathTracer::areaLights(const ShadingPoint& point, const Bsdf& bsdf, double lobe,
+                             const Vec3& wo, const ShadowOrigins& origins, SampleStream& stream,
                              PathContext& context) const {
-    const double uChoice = stream.next(), u0 = stream.next(), u1 = stream.next();
+    const double uChoice = stream.next();
     const int chosen = areaLightChoice_->sample({uChoice, 0.5}).column;
+    // The BSDF sample alone finds this emitter here, with weight 1 (emitterHitWeight).
+    if (leftToBsdfSample(chosen, point.p, lobe)) return Color(0.0);
     const AreaLightSampler& light = areaLights_[static_cast<std::size_t>(chosen)];
     if (emitterBehindItself(point, light)) return Color(0.0);
+    const double u0 = stream.next(), u1 = stream.next();  // the dimensions after uChoice
     auto sample = sampleLi(light, scene_, shading_, point.p, {u0, u1});
     if (!sample) return Color(0.0);
     sample->pdf *= areaLightChoice_->cellProbability(chosen, 0);
     return misLight(*sample, point, bsdf, wo, origins, context,
-                    options_.emitters == EmitterSampling::Mis);
+                    options_.emitters != EmitterSampling::LightsOnly);
 }
 
-double PathTracer::emitterHitWeight(const SurfaceHit& hit, const Vec3& from,
-                                    double scatterPdf) const {
+double PathTracer::emitterHitWeight(const SurfaceHit& hit, const Vec3& from, double scatterPdf,
+                                    double lobe) const {
     if (!(scatterPdf > 0.0)) return 1.0;  // from the camera or a delta lobe: no light sample
     const int light = areaLightOf_[static_cast<std::size_t>(hit.object)];
     if (light < 0) return 1.0;
     switch (options_.emitters) {
         case EmitterSampling::Mis:
+            if (leftToBsdfSample(light, from, lobe)) return 1.0;  // no light sample toward it
+            [[fallthrough]];
+        case EmitterSampling::MisEveryVertex:
             return powerHeuristic(scatterPdf, areaLightChoice_->cellProbability(light, 0) *
                                                   areaLights_[static_cast<std::size_t>(light)].pdf(
                                                       from, hit.p, hit.ng));
@@ -239,6 +260,7 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
     PixelCorners corners = footprints_ ? pixel : PixelCorners{};
     RayKind kind = RayKind::Primary;
     double scatterPdf = 0.0;      // solid-angle pdf of the last BSDF sample; 0 after a delta lobe
+    double scatterLobe = 0.0;     // lobeSolidAngle of the BSDF that sample came from
     Vec3 scatteredFrom = origin;  // the surface point the last BSDF sample left
     for (int depth = 0;; ++depth) {
         context.counts.add(kind);
@@ -279,9 +301,11 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
         applyRelief(material.relief, scene_.textures, point);  // bump reads the footprint
         const Color emitted = emittedRadiance(material, point, shading_);
         if (maxComponent(emitted) > 0.0)
-            L += beta * (emitterHitWeight(hit, scatteredFrom, scatterPdf) * emitted);
+            L += beta * (emitterHitWeight(hit, scatteredFrom, scatterPdf, scatterLobe) * emitted);
         if (depth >= options_.maxDepth) break;
         const Bsdf bsdf = evalMaterial(material, point, shading_);
+        if (reflectsNothing(bsdf)) break;
+        const double lobe = lobeSolidAngle(bsdf);
 
         // Next-event estimation toward the point, spot and distant lights, with the ambient
         // term Ka Ia of the local model (shading/direct_light.h).
@@ -302,7 +326,7 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
             }
             if (!areaLights_.empty()) {
                 stream.seek(dims::atBounce(depth, dims::kLightChoice));
-                L += beta * areaLights(point, bsdf, wo, origins, stream, context);
+                L += beta * areaLights(point, bsdf, lobe, wo, origins, stream, context);
             }
         }
 
@@ -312,6 +336,7 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
         if (scatter.status != ScatterStatus::Scattered) break;
         beta *= scatter.weight;
         scatterPdf = scatter.delta ? 0.0 : scatter.pdf;
+        scatterLobe = lobe;
         if (scatter.transmission) etaScale *= scatter.etaRelative * scatter.etaRelative;
         if (!scatter.delta || !corners.valid)
             corners = PixelCorners{};

@@ -47,6 +47,7 @@
 
 #include "snell/accel/accel.h"
 #include "snell/integrators/coincident_surfaces.h"
+#include "snell/integrators/emitter_strategy.h"
 #include "snell/integrators/ray_counts.h"
 #include "snell/lights/area_light.h"
 #include "snell/materials/bsdf.h"
@@ -62,7 +63,9 @@ class ShadowOrigins;  // src/integrators/shadow_origin.h
 // How emissive surfaces are estimated: both techniques combined (the renderer's), or one of
 // them alone (for tests and measurements; each alone is unbiased too, only noisier).
 enum class EmitterSampling {
-    Mis,         // light samples and BSDF samples, power heuristic
+    Mis,  // light samples and BSDF samples, power heuristic, except where a vertex leaves an
+          // emitter to its BSDF sample (integrators/emitter_strategy.h)
+    MisEveryVertex,  // light samples and BSDF samples at every vertex, power heuristic
     LightsOnly,  // light samples; a path that hits an emitter after a non-delta lobe adds nothing
     BsdfOnly,    // no light samples toward emitters: found only by the paths
 };
@@ -99,7 +102,8 @@ class PathTracer {
     Color environmentLight(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
                            const ShadowOrigins& origins, SampleStream& stream,
                            PathContext& context) const;
-    Color areaLights(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
+    // `lobe`: lobeSolidAngle(bsdf), for the choice of emitter_strategy.h.
+    Color areaLights(const ShadingPoint& point, const Bsdf& bsdf, double lobe, const Vec3& wo,
                      const ShadowOrigins& origins, SampleStream& stream,
                      PathContext& context) const;
     // One light sample of a non-delta light: its contribution if unshadowed, times the power
@@ -120,8 +124,12 @@ class PathTracer {
     // (its contribution would be 0).
     bool emitterBehindItself(const ShadingPoint& point, const AreaLightSampler& light) const;
     // The MIS weight of emission found by a path whose last BSDF sample (density scatterPdf,
-    // 0 after a delta lobe) left `from` and hit `hit`.
-    double emitterHitWeight(const SurfaceHit& hit, const Vec3& from, double scatterPdf) const;
+    // 0 after a delta lobe; from a lobe of `lobe` sr, lobeSolidAngle) left `from` and hit `hit`.
+    double emitterHitWeight(const SurfaceHit& hit, const Vec3& from, double scatterPdf,
+                            double lobe) const;
+    // Whether the vertex at `from` with a lobe of `lobe` sr leaves emitter `light` (an index
+    // of areaLights_) to its BSDF sample (integrators/emitter_strategy.h).
+    bool leftToBsdfSample(int light, const Vec3& from, double lobe) const;
     // What fraction of light gets from origin along dir over `distance` (0 or 1, or between
     // where partly transparent surfaces lie in the way).
     Color shadowTransmittance(const Vec3& origin, const Vec3& dir, double distance,
@@ -138,6 +146,7 @@ class PathTracer {
     Color ambient_;
     std::vector<const Light*> directLights_;
     std::vector<AreaLightSampler> areaLights_;       // every emitter (lights/area_light.h)
+    std::vector<EmitterExtent> emitterExtents_;      // per emitter, for leftToBsdfSample
     std::optional<Distribution2D> areaLightChoice_;  // one row: an emitter by its power
     std::vector<int> areaLightOf_;                   // per object: its index in areaLights_, or -1
     CoincidentSurfaces layers_;                      // decal priorities and opacity

@@ -125,7 +125,11 @@ SurfaceHit refineHit(const Scene& scene, const Vec3& origin, const Vec3& dir, co
                 s.ns = s.ng;
             }
             s.barycentric = {b1, b2};
-            s.featureSize = std::max({glm::length(e1), glm::length(e2), glm::length(v2 - v1)});
+            // One square root: sqrt is monotonic and correctly rounded, so this is the
+            // longest edge's length to the bit.
+            const Vec3 e3 = v2 - v1;
+            s.featureSize =
+                std::sqrt(std::max({glm::dot(e1, e1), glm::dot(e2, e2), glm::dot(e3, e3)}));
             break;
         }
     }

@@ -311,7 +311,18 @@ Color PathTracer::radiance(const Vec3& origin, const Vec3& dir, SampleStream& st
         // term Ka Ia of the local model (shading/direct_light.h).
         if (hasNonDeltaLobes(bsdf)) {
             const ShadowOrigins origins(accel_, point, /*terminatorFix=*/true);
-            L += beta * directLight(
+            // A light that the point's own object hides (blockedByItself: the back face of a
+            // glass plate, the point light in front) adds 0 whatever the BSDF gives it: when
+            // every light is hidden, only the ambient term is left, without evaluating f.
+            const bool anyLightVisible =
+                std::any_of(directLights_.begin(), directLights_.end(), [&](const Light* light) {
+                    const auto s = sampleLi(*light, point.p);
+                    return s && !blockedByItself(point, s->wi, s->distance);
+                });
+            if (!anyLightVisible)
+                L += beta * (ambientReflectance(bsdf) * ambient_);
+            else
+                L += beta * directLight(
                             directLights_, point, bsdf, wo,
                             [&](std::size_t, const LightContribution& c) {
                                 if (blockedByItself(point, c.sample.wi, c.sample.distance))

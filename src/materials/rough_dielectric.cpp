@@ -42,6 +42,25 @@ struct Evaluation {
     double pdf = 0.0;
 };
 
+// The microfacet terms f and pdf share, each computed once: D(m), G2(wo, wi) and the
+// visible-normal density G1(wo) (wo.m) D(m) / wo.z, whose G1 shares Lambda(wo) with G2. The
+// same operations as ggxG2 and ggxVisibleNormalPdf (microfacet.h) for wo.z > 0, wi.z != 0 and
+// wo.m > 0, which evaluateLocal has checked, so the same values to the bit.
+struct Shared {
+    double D = 0.0;
+    double G2 = 0.0;
+    double visibleNormalPdf = 0.0;
+};
+
+Shared shared(double alpha, const Vec3& wo, const Vec3& wi, const Vec3& m, double cosOM) {
+    Shared g;
+    g.D = ggxD(m, alpha);
+    const double lambdaO = ggxLambda(wo, alpha);
+    g.G2 = 1.0 / (1.0 + lambdaO + ggxLambda(wi, alpha));
+    g.visibleNormalPdf = 1.0 / (1.0 + lambdaO) * cosOM * g.D / wo.z;
+    return g;
+}
+
 // f and pdf for wo.z > 0 (mirrored frame), eta = n(wi side if transmitted) / n(wo side).
 Evaluation evaluateLocal(double alpha, double eta, const Vec3& wo, const Vec3& wi,
                          TransportMode mode) {
@@ -55,12 +74,12 @@ Evaluation evaluateLocal(double alpha, double eta, const Vec3& wo, const Vec3& w
         const double cosOM = glm::dot(wo, m);
         if (!(cosOM > 0.0) || !(m.z > 0.0)) return {};
         const double F = fresnelDielectric(cosOM, eta);
-        const double D = ggxD(m, alpha);
+        const Shared g = shared(alpha, wo, wi, m, cosOM);
         Evaluation e;
-        e.f = F * D * ggxG2(wo, wi, alpha) / (4.0 * wo.z * wi.z);
+        e.f = F * g.D * g.G2 / (4.0 * wo.z * wi.z);
         // Jacobian of the reflection map: dwm/dwi = 1 / (4 |wi.m|) (Walter eq. 14),
         // times the probability F of choosing reflection.
-        e.pdf = ggxVisibleNormalPdf(wo, m, alpha) * F / (4.0 * cosOM);
+        e.pdf = g.visibleNormalPdf * F / (4.0 * cosOM);
         return e;
     }
     // Transmission (Walter 2007 eqs. 16, 21). Generalised half vector
@@ -81,16 +100,15 @@ Evaluation evaluateLocal(double alpha, double eta, const Vec3& wo, const Vec3& w
     if (!(T > 0.0)) return {};
     // (wo.m + eta wi.m)^2 = |h|^2, since m = +-h / |h|: no cancellation-prone sum.
     const double denom2 = len * len;
-    const double D = ggxD(m, alpha);
-    const double G = ggxG2(wo, wi, alpha);
+    const Shared g = shared(alpha, wo, wi, m, cosOM);
     Evaluation e;
     // Radiance form: n_o^2 T D G |wo.m| |wi.m| / (|wo.z| |wi.z| (n_o wo.m + n_t wi.m)^2),
     // with the indices divided by n_o. Importance form: n_t^2 instead of n_o^2.
-    const double fRadiance = T * D * G * cosOM * -cosIM / (wo.z * -wi.z * denom2);
+    const double fRadiance = T * g.D * g.G2 * cosOM * -cosIM / (wo.z * -wi.z * denom2);
     e.f = mode == TransportMode::Radiance ? fRadiance : fRadiance * eta * eta;
     // Jacobian of the refraction map: dwm/dwi = n_t^2 |wi.m| / (n_o wo.m + n_t wi.m)^2
     // (Walter eq. 17), times the probability T of choosing refraction.
-    e.pdf = ggxVisibleNormalPdf(wo, m, alpha) * T * eta * eta * -cosIM / denom2;
+    e.pdf = g.visibleNormalPdf * T * eta * eta * -cosIM / denom2;
     return e;
 }
 

@@ -1,6 +1,7 @@
 #include "snell/integrators/path_tracer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "shadow_origin.h"
@@ -184,6 +185,15 @@ bool PathTracer::leftToBsdfSample(int light, const Vec3& from, double lobe) cons
 Color PathTracer::areaLights(const ShadingPoint& point, const Bsdf& bsdf, double lobe,
                              const Vec3& wo, const ShadowOrigins& origins, SampleStream& stream,
                              PathContext& context) const {
+    // With a few emitters, first ask whether the vertex leaves every one of them to its
+    // BSDF sample (behind frosted glass it does): then nothing is drawn at all.
+    constexpr std::size_t kFewEmitters = 8;
+    if (std::isfinite(lobe) && areaLights_.size() <= kFewEmitters) {
+        bool everyLeft = true;
+        for (std::size_t i = 0; i < areaLights_.size() && everyLeft; ++i)
+            everyLeft = leftToBsdfSample(static_cast<int>(i), point.p, lobe);
+        if (everyLeft) return Color(0.0);
+    }
     const double uChoice = stream.next();
     const int chosen = areaLightChoice_->sample({uChoice, 0.5}).column;
     // The BSDF sample alone finds this emitter here, with weight 1 (emitterHitWeight).

@@ -1,12 +1,14 @@
 // Area lights (lights/area_light.h): irradiance on the axis of a square and of a sphere
 // against closed forms, the samplers' densities by chi-square, MIS against each technique
-// alone, and the Whitted tracer's penumbra against the visible part of the light.
+// alone and against the per-vertex choice of integrators/emitter_strategy.h, and the Whitted
+// tracer's penumbra against the visible part of the light.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "chi_square.h"
 #include "snell/core/error.h"
+#include "snell/integrators/emitter_strategy.h"
 #include "snell/integrators/progressive.h"
 #include "snell/integrators/whitted.h"
 #include "snell/lights/area_light.h"
@@ -35,6 +37,7 @@ double polygonIrradiance(const std::vector<Vec3>& vertices, const Vec3& n, doubl
 struct Estimate {
     double mean = 0.0;
     double standardError = 0.0;
+    std::uint64_t shadowRays = 0;  // renderImageMean's
 };
 
 // E at `ref` (normal n) by the area-light sampler alone: mean of L cos(theta) / pdf over
@@ -245,6 +248,28 @@ std::string paneScene(const std::string& pane) {
                  {"type": "quad", "transform": {"translate": [0.3, 0.2, -0.8], "rotate": [80, 0, 0]}, "size": [0.5, 0.5], "material": "lamp"}]})";
 }
 
+// The mean of a progressive render's image (2 threads, `spp` samples), with a bound of its
+// standard error, and the shadow rays it traced. est. RMSE^2 is the mean variance of a
+// pixel's mean over pixels and channels. Pixels are independent; a pixel's 3 channels come
+// from the same paths, and their sum's variance is at most 3 times the sum of theirs
+// (Cauchy-Schwarz), so the image mean's standard error is at most rmse sqrt(3 / n).
+Estimate renderImageMean(const Scene& scene, const Accel& accel, EmitterSampling emitters,
+                         std::uint64_t seed, std::uint64_t spp) {
+    ProgressiveOptions options;
+    options.threads = 2;
+    options.seed = seed;
+    options.maxSpp = spp;
+    options.maxPassSpp = 1 << 20;
+    options.path.emitters = emitters;
+    const ProgressiveResult r = renderProgressive(scene, accel, options);
+    const Image image = r.film.image();
+    double sum = 0.0;
+    for (float v : image.pixels) sum += v;
+    const double n = static_cast<double>(image.pixels.size());
+    return {sum / n, r.passes.back().estimate.rmse * std::sqrt(3.0 / n),
+            r.counts.byKind[static_cast<int>(RayKind::Shadow)]};
+}
+
 TEST(AreaLight, MisEqualsLightOnlyAndBsdfOnlyWithinNoise) {
     // Each technique alone is an unbiased estimator of the same image; MIS combines them with
     // weights that sum to 1 (Veach 1997, eq. 9.3). The image means must agree within
@@ -255,22 +280,7 @@ TEST(AreaLight, MisEqualsLightOnlyAndBsdfOnlyWithinNoise) {
         const Scene scene = parseScene(paneScene(pane), "pane.json");
         const Accel accel(scene);
         auto render = [&](EmitterSampling emitters) {
-            ProgressiveOptions options;
-            options.threads = 2;
-            options.seed = 5;
-            options.maxSpp = 1024;
-            options.maxPassSpp = 1 << 20;
-            options.path.emitters = emitters;
-            const ProgressiveResult r = renderProgressive(scene, accel, options);
-            const Image image = r.film.image();
-            double sum = 0.0;
-            for (float v : image.pixels) sum += v;
-            const double n = static_cast<double>(image.pixels.size());
-            // est. RMSE^2 is the mean variance of a pixel's mean over pixels and channels.
-            // Pixels are independent; a pixel's 3 channels come from the same paths, and
-            // their sum's variance is at most 3 times the sum of theirs (Cauchy-Schwarz), so
-            // the image mean's standard error is at most rmse sqrt(3 / n).
-            return Estimate{sum / n, r.passes.back().estimate.rmse * std::sqrt(3.0 / n)};
+            return renderImageMean(scene, accel, emitters, 5, 1024);
         };
         const Estimate mis = render(EmitterSampling::Mis);
         const Estimate light = render(EmitterSampling::LightsOnly);
@@ -293,6 +303,79 @@ TEST(AreaLight, MisEqualsLightOnlyAndBsdfOnlyWithinNoise) {
         // much worse it can be): within 10% of the smaller standard error.
         EXPECT_LT(mis.standardError, 1.1 * std::min(light.standardError, bsdf.standardError))
             << pane;
+    }
+}
+
+// A frosted pane (roughness 0.5, alpha 0.25: lobe bound pi/4 sr) in front of a large backdrop
+// 0.5 m behind it, which fills more than 4 times that from the pane (so the pane leaves it to
+// the BSDF sample), and optionally a small bright lamp between them, which fills less (so it
+// keeps its light samples). Through the pane the camera sees both.
+std::string backdropScene(bool lamp) {
+    return std::string(R"({
+  "camera": {"position": [0, 0, 3], "target": [0, 0, 0], "fov": 30, "width": 12, "height": 12},
+  "materials": {
+    "backdrop": {"emission": [0.9, 0.7, 0.5], "kd": 0, "ka": 0},
+    "lamp": {"emission": [20, 10, 5], "kd": 0, "ka": 0},
+    "pane": {"type": "rough_glass", "ior": 1.5, "roughness": 0.5}},
+  "objects": [
+    {"type": "quad", "transform": {"rotate": [90, 0, 0]}, "size": [3, 3], "material": "pane"},
+    {"type": "quad", "transform": {"translate": [0, 0, -0.5], "rotate": [90, 0, 0]}, "size": [6, 6], "material": "backdrop"})") +
+           (lamp ? R"(,
+    {"type": "quad", "transform": {"translate": [0.3, 0.2, -0.3], "rotate": [80, 0, 0]}, "size": [0.2, 0.2], "material": "lamp"})"
+                 : "") +
+           "]}";
+}
+
+TEST(AreaLight, ANarrowLobeLeavesTheBackdropToTheBsdfSampleNotTheLamp) {
+    const Scene scene = parseScene(backdropScene(true), "backdrop.json");
+    const std::vector<AreaLightSampler> lights = areaLightSamplers(scene, true);
+    ASSERT_EQ(lights.size(), 2u);  // backdrop, lamp (object order)
+    const double lobe = lobeSolidAngle(RoughDielectricBsdf{{0.25, 1.5, 1.0}, Color(1.0)});
+    for (const Vec3& p : {Vec3(0.0), Vec3(0.5, -0.4, 0.0), Vec3(-1.2, 1.2, 0.0)}) {
+        EXPECT_TRUE(bsdfSampleSuffices(lobe, EmitterExtent(lights[0]), p));
+        EXPECT_FALSE(bsdfSampleSuffices(lobe, EmitterExtent(lights[1]), p));
+    }
+}
+
+TEST(AreaLight, LeavingALargeEmitterToTheBsdfSampleKeepsTheMeanOfMisEverywhere) {
+    // MIS at every vertex, BSDF sampling alone and the per-vertex choice are unbiased
+    // estimators of the same image: their means agree within 4 combined standard errors (a
+    // correct renderer fails with probability 6e-5; the seeds are fixed). Without the lamp,
+    // the choice leaves the backdrop to the BSDF sample at every vertex. A choice that left
+    // out the light samples but kept the BSDF sample's MIS weight would lose the backdrop's
+    // light-sampled share (measured without the lamp: 0.5 % of the mean, 9 standard errors).
+    for (bool lamp : {false, true}) {
+        const Scene scene = parseScene(backdropScene(lamp), "backdrop.json");
+        const Accel accel(scene);
+        const Estimate chosen = renderImageMean(scene, accel, EmitterSampling::Mis, 11, 2048);
+        const Estimate everywhere =
+            renderImageMean(scene, accel, EmitterSampling::MisEveryVertex, 12, 2048);
+        const Estimate bsdf = renderImageMean(scene, accel, EmitterSampling::BsdfOnly, 13, 2048);
+        auto zScore = [](const Estimate& a, const Estimate& b) {
+            return std::abs(a.mean - b.mean) / std::sqrt(a.standardError * a.standardError +
+                                                         b.standardError * b.standardError);
+        };
+        std::printf(
+            "[choice] lamp %d: mean %.6f / %.6f / %.6f, standard error %.3g / %.3g / %.3g, "
+            "shadow rays %llu / %llu / %llu (choice / mis everywhere / bsdf)\n",
+            lamp ? 1 : 0, chosen.mean, everywhere.mean, bsdf.mean, chosen.standardError,
+            everywhere.standardError, bsdf.standardError,
+            static_cast<unsigned long long>(chosen.shadowRays),
+            static_cast<unsigned long long>(everywhere.shadowRays),
+            static_cast<unsigned long long>(bsdf.shadowRays));
+        EXPECT_GT(chosen.mean, 0.1);
+        EXPECT_LT(zScore(chosen, everywhere), 4.0) << lamp << ": " << chosen.mean << " vs "
+                                                   << everywhere.mean;
+        EXPECT_LT(zScore(chosen, bsdf), 4.0) << lamp << ": " << chosen.mean << " vs " << bsdf.mean;
+        // The choice fired (fewer shadow rays than MIS everywhere; none without the lamp) and
+        // the lamp kept its light samples (BSDF sampling alone traces none: no point light).
+        EXPECT_EQ(bsdf.shadowRays, 0u);
+        EXPECT_LT(chosen.shadowRays, everywhere.shadowRays);
+        if (lamp) {
+            EXPECT_GT(chosen.shadowRays, 0u);
+        } else {
+            EXPECT_EQ(chosen.shadowRays, 0u);
+        }
     }
 }
 

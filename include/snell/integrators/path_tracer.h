@@ -35,7 +35,9 @@
 // emitter is chosen in proportion to its power (luminance of the emission times area, as
 // pbrt-v4's PowerLightSampler) and a point sampled on it, and a path that hits an emitter
 // after such a lobe adds its emission weighted by the power heuristic against the density of
-// that choice, so nothing is counted twice (Veach 1997, ch. 9). Point/spot/distant lights are delta
+// that choice, so nothing is counted twice (Veach 1997, ch. 9); except that a vertex whose
+// narrow lobe an emitter fills leaves that emitter to the BSDF sample alone, at weight 1
+// (integrators/emitter_strategy.h). Point/spot/distant lights are delta
 // lights: found only by NEE. Russian roulette by throughput (pbrt-v4 style, with the eta^2 factors
 // taken out so that paths inside dense glass are not killed for their radiance scaling) starts
 // after `rouletteDepth` bounces. The camera and lights are assumed to be in the outside medium

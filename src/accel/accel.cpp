@@ -83,9 +83,7 @@ struct Accel::Impl {
         rh.ray.dir_y = static_cast<float>(d.y);
         rh.ray.dir_z = static_cast<float>(d.z);
         rh.ray.time = 0.0f;
-        rh.ray.tfar = tMax < std::numeric_limits<float>::max()
-                          ? static_cast<float>(tMax)
-                          : std::numeric_limits<float>::infinity();
+        rh.ray.tfar = floatTMax(tMax);
         rh.ray.mask = 0xFFFFFFFFu;
         rh.ray.id = 0;
         rh.ray.flags = 0;
@@ -93,6 +91,30 @@ struct Accel::Impl {
         rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         return rh;
+    }
+
+    // Lane i of a packet, exactly as makeRay would make the ray (o in the BVH frame).
+    static void setLane(RTCRayHit8& rh, int i, const Vec3& o, const Vec3& d, double tMax) {
+        rh.ray.org_x[i] = static_cast<float>(o.x);
+        rh.ray.org_y[i] = static_cast<float>(o.y);
+        rh.ray.org_z[i] = static_cast<float>(o.z);
+        rh.ray.tnear[i] = 0.0f;
+        rh.ray.dir_x[i] = static_cast<float>(d.x);
+        rh.ray.dir_y[i] = static_cast<float>(d.y);
+        rh.ray.dir_z[i] = static_cast<float>(d.z);
+        rh.ray.time[i] = 0.0f;
+        rh.ray.tfar[i] = floatTMax(tMax);
+        rh.ray.mask[i] = 0xFFFFFFFFu;
+        rh.ray.id[i] = 0;
+        rh.ray.flags[i] = 0;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+
+    static float floatTMax(double tMax) {
+        return tMax < std::numeric_limits<float>::max() ? static_cast<float>(tMax)
+                                                        : std::numeric_limits<float>::infinity();
     }
 };
 
@@ -215,6 +237,54 @@ bool Accel::occluded(const Vec3& origin, const Vec3& direction, double tMax) con
     return rh.ray.tfar < 0.0f;  // Embree marks an occluded ray by setting tfar to -inf
 }
 
+namespace {
+// Embree's packet validity mask: -1 for an active lane, 0 for an inactive one.
+std::array<int, kPacketSize> validLanes(std::uint32_t active) {
+    std::array<int, kPacketSize> valid{};
+    for (int i = 0; i < kPacketSize; ++i) valid[static_cast<std::size_t>(i)] = (active >> i) & 1u ? -1 : 0;
+    return valid;
+}
+}  // namespace
+
+void Accel::intersect(const RayPacket& rays, PacketHits& hits) const {
+    alignas(32) RTCRayHit8 rh;
+    for (int i = 0; i < kPacketSize; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if ((rays.active >> i) & 1u)
+            Impl::setLane(rh, i, rays.origin[k] - frameOrigin_, rays.direction[k], rays.tMax[k]);
+    }
+    alignas(32) const std::array<int, kPacketSize> valid = validLanes(rays.active);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect8(valid.data(), impl_->scene, &context, &rh);
+    for (int i = 0; i < kPacketSize; ++i) {
+        auto& hit = hits[static_cast<std::size_t>(i)];
+        if (!((rays.active >> i) & 1u) || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+            hit.reset();
+            continue;
+        }
+        hit = RayHit{rh.ray.tfar[i], static_cast<int>(rh.hit.geomID[i]),
+                     static_cast<int>(rh.hit.primID[i]), Vec2(rh.hit.u[i], rh.hit.v[i])};
+    }
+}
+
+std::uint32_t Accel::occluded(const RayPacket& rays) const {
+    alignas(32) RTCRayHit8 rh;
+    for (int i = 0; i < kPacketSize; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if ((rays.active >> i) & 1u)
+            Impl::setLane(rh, i, rays.origin[k] - frameOrigin_, rays.direction[k], rays.tMax[k]);
+    }
+    alignas(32) const std::array<int, kPacketSize> valid = validLanes(rays.active);
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcOccluded8(valid.data(), impl_->scene, &context, &rh.ray);
+    std::uint32_t blocked = 0;
+    for (int i = 0; i < kPacketSize; ++i)
+        if ((rays.active >> i) & 1u && rh.ray.tfar[i] < 0.0f) blocked |= 1u << i;
+    return blocked;
+}
+
 double Accel::spawnOffset(const Vec3& p, double featureSize) const {
     // The hit point is exact in double. What remains is its rounding to float in the
     // BVH frame (half an ulp of its largest coordinate), the rounding of the surface's
@@ -242,19 +312,44 @@ Vec3 Accel::spawnOrigin(const Vec3& p, const Vec3& geometricNormal, const Vec3& 
     return asFloat + frameOrigin_;
 }
 
-std::size_t Accel::traceRaw(std::span<const RecordedRay> rays) const {
+std::size_t Accel::traceRaw(std::span<const RecordedRay> rays, RawQueries queries) const {
     std::size_t hits = 0;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    for (const RecordedRay& r : rays) {
-        RTCRayHit rh = impl_->makeRay(r.origin - frameOrigin_, r.direction, r.tMax);
-        if (r.shadow) {
+    for (std::size_t i = 0; i < rays.size();) {
+        const RecordedRay& first = rays[i];
+        if (queries == RawQueries::AsRecorded && first.packetRays > 0) {
+            // The packet's rays from here on, as the renderer queried them together.
+            const std::size_t n = std::min<std::size_t>(
+                static_cast<std::size_t>(first.packetRays - first.packetIndex), rays.size() - i);
+            alignas(32) RTCRayHit8 rh;
+            alignas(32) std::array<int, kPacketSize> valid{};
+            for (std::size_t k = 0; k < n; ++k) {
+                const RecordedRay& r = rays[i + k];
+                Impl::setLane(rh, static_cast<int>(k), r.origin - frameOrigin_, r.direction,
+                              r.tMax);
+                valid[k] = -1;
+            }
+            if (first.shadow) {
+                rtcOccluded8(valid.data(), impl_->scene, &context, &rh.ray);
+                for (std::size_t k = 0; k < n; ++k) hits += rh.ray.tfar[k] < 0.0f;
+            } else {
+                rtcIntersect8(valid.data(), impl_->scene, &context, &rh);
+                for (std::size_t k = 0; k < n; ++k)
+                    hits += rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID;
+            }
+            i += n;
+            continue;
+        }
+        RTCRayHit rh = impl_->makeRay(first.origin - frameOrigin_, first.direction, first.tMax);
+        if (first.shadow) {
             rtcOccluded1(impl_->scene, &context, &rh.ray);
             hits += rh.ray.tfar < 0.0f;
         } else {
             rtcIntersect1(impl_->scene, &context, &rh);
             hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         }
+        ++i;
     }
     return hits;
 }

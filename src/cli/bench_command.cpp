@@ -53,8 +53,10 @@ RunTime best(const RunTime& a, const RunTime& b) {
 
 constexpr RunTime kNoRun{1e300, 1e300};
 
-// Raw Embree over `rays`, parallel in chunks as the renderer is parallel in tiles.
-RunTime timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::task_arena& arena) {
+// Raw Embree over `rays`, parallel in chunks as the renderer is parallel in tiles: one query
+// per ray, or the renderer's packets (a packet that straddles two chunks is cut in two).
+RunTime timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::task_arena& arena,
+                RawQueries queries = RawQueries::Single) {
     constexpr std::size_t kChunk = 4096;
     return measure([&] {
         arena.execute([&] {
@@ -62,7 +64,8 @@ RunTime timeRaw(const Accel& accel, const std::vector<RecordedRay>& rays, tbb::t
                 std::size_t{0}, (rays.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
                     const std::size_t first = chunk * kChunk;
                     accel.traceRaw(
-                        std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)));
+                        std::span(rays).subspan(first, std::min(kChunk, rays.size() - first)),
+                        queries);
                 });
         });
     });
@@ -93,14 +96,19 @@ int runBench(const BenchArgs& args) {
     std::vector<RecordedRay> all = renderWhitted(scene, accel, plan, options).rays;
     options.recordRays = false;
     // The full pipeline and raw Embree over the same rays, alternately, best of `repeats`
-    // each: a change in the machine's load between them falls on both.
-    RunTime pipelineTime = kNoRun, rawTime = kNoRun;
+    // each: a change in the machine's load between them falls on both. Raw twice: one
+    // rtcIntersect1 / rtcOccluded1 per ray (the reference), and the very packets the pipeline
+    // traced (rtcIntersect8 / rtcOccluded8 for camera rays and their shadow rays).
+    RunTime pipelineTime = kNoRun, rawTime = kNoRun, rawPacketTime = kNoRun;
     RenderResult pipeline;
     for (int i = 0; i < args.repeats; ++i) {
         pipelineTime = best(
             pipelineTime, measure([&] { pipeline = renderWhitted(scene, accel, plan, options); }));
         rawTime = best(rawTime, timeRaw(accel, all, arena));
+        rawPacketTime = best(rawPacketTime, timeRaw(accel, all, arena, RawQueries::AsRecorded));
     }
+    std::size_t packetRays = 0;
+    for (const RecordedRay& r : all) packetRays += r.packetRays > 0;
     // Each kind alone: copied out of the recording, which is freed then (the peak is two copies).
     std::vector<std::vector<RecordedRay>> byKind(kRayKinds);
     for (int k = 0; k < kRayKinds; ++k)
@@ -136,8 +144,12 @@ int runBench(const BenchArgs& args) {
             {pipelineTime.wall * share, pipelineTime.cpu * share}, rawKind);
     }
     row("all", static_cast<double>(total), pipelineTime, rawTime);
-    std::printf("pipeline %.3f s (%.3f cpu-s), raw Embree %.3f s (%.3f cpu-s)\n", pipelineTime.wall,
-                pipelineTime.cpu, rawTime.wall, rawTime.cpu);
+    row("all, packets", static_cast<double>(total), pipelineTime, rawPacketTime);
+    std::printf(
+        "pipeline %.3f s (%.3f cpu-s), raw Embree %.3f s (%.3f cpu-s), raw Embree in the "
+        "pipeline's packets %.3f s (%.3f cpu-s); %.1f%% of the rays were traced in packets\n",
+        pipelineTime.wall, pipelineTime.cpu, rawTime.wall, rawTime.cpu, rawPacketTime.wall,
+        rawPacketTime.cpu, 100.0 * static_cast<double>(packetRays) / std::max<double>(1.0, total));
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
     const double peakBytes = static_cast<double>(usage.ru_maxrss) * 1024.0;
@@ -148,6 +160,9 @@ int runBench(const BenchArgs& args) {
     if (primitives >= 1000) std::printf(" (%.0f bytes per primitive)", peakBytes / primitives);
     std::printf("; Embree geometry buffers %.1f MB\n", accel.stats().geometryBytes * 1e-6);
     std::printf("elapsed-time ratio: %.3f\n", rawTime.wall / pipelineTime.wall);
+    // Against raw Embree issuing the same packets: what snell's own work costs beside them.
+    std::printf("pipeline/raw-packets ratio: %.3f\n", rawPacketTime.cpu / pipelineTime.cpu);
+    // Against one raw query per ray: the figure of the Whitted goal (docs/performance.md).
     std::printf("pipeline/raw ratio: %.3f\n", rawTime.cpu / pipelineTime.cpu);
     return 0;
 }

@@ -4,6 +4,7 @@
 // nested rays excluded). The tracer is instantiated with BenchProbe for the bench and with
 // NoProbe for every other render, so none of this is on the normal hot path.
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -28,7 +29,8 @@ inline std::uint64_t readTicks() {
 struct NoProbe {
     struct Scope {};
     Scope time(RayKind) { return {}; }
-    void record(const Vec3&, const Vec3&, double, bool, RayKind) {}
+    void record(const Vec3&, const Vec3&, double, bool, RayKind, int = 0, int = 0) {}
+    void record(const RayPacket&, bool, RayKind) {}
 };
 
 struct BenchProbe {
@@ -62,8 +64,23 @@ struct BenchProbe {
         std::uint64_t start_ = 0, savedChildTicks_ = 0;
     };
     Scope time(RayKind kind) { return Scope(*this, kind); }
-    void record(const Vec3& origin, const Vec3& dir, double tMax, bool shadow, RayKind kind) {
-        if (recorded) recorded->push_back({origin, dir, tMax, shadow, static_cast<int>(kind)});
+    // One query; a ray of a packet of `packetRays` rays (RecordedRay) is recorded with its place.
+    void record(const Vec3& origin, const Vec3& dir, double tMax, bool shadow, RayKind kind,
+                int packetRays = 0, int packetIndex = 0) {
+        if (recorded)
+            recorded->push_back({origin, dir, tMax, shadow, static_cast<std::uint8_t>(packetRays),
+                                 static_cast<std::uint8_t>(packetIndex), static_cast<int>(kind)});
+    }
+    // The active lanes of one packet query, in lane order.
+    void record(const RayPacket& rays, bool shadow, RayKind kind) {
+        if (!recorded) return;
+        const int n = std::popcount(rays.active);
+        int index = 0;
+        for (int i = 0; i < kPacketSize; ++i) {
+            if (!((rays.active >> i) & 1u)) continue;
+            const auto k = static_cast<std::size_t>(i);
+            record(rays.origin[k], rays.direction[k], rays.tMax[k], shadow, kind, n, index++);
+        }
     }
 };
 

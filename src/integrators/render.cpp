@@ -1,7 +1,9 @@
 #include "snell/integrators/render.h"
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <limits>
 #include <numeric>
 
 #include "bench_probe.h"
@@ -65,28 +67,47 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
             if (options.recordRays) tileProbes[t].recorded = &tileRays[t];
             context.bench = &tileProbes[t];
         }
-        // The pixel's corner rays, when a texture filter reads the footprint; made once per
-        // tile otherwise (clearing the 200 bytes for every pixel showed in the profile).
-        PixelCorners corners;
+        // Runs of up to kPacketSize pixels of a row, one sample index at a time, are one ray
+        // packet (WhittedIntegrator::radiance of a RayPacket: each pixel's value is the one
+        // ray by ray would give); each pixel sums its samples in sample order.
+        // The pixel's corner rays, when a texture filter reads the footprint (they are not
+        // made otherwise: clearing them for every pixel showed in the profile).
+        std::array<PixelCorners, kPacketSize> corners;
+        std::array<Color, kPacketSize> sum, L;
+        std::array<int, kPacketSize> kept;
         for (int y = tile.y0; y < tile.y1; ++y) {
-            for (int x = tile.x0; x < tile.x1; ++x) {
-                Color sum(0.0);
-                int kept = 0;
-                if (plan.footprints) corners = pixelCorners(camera, x, y);
-                for (int s = 0; s < spp; ++s) {
-                    const Vec2 film = pixelSamplePosition(x, y, s, spp, options.seed, width);
-                    const CameraRay ray = camera.ray(film.x, film.y);
-                    const Color L =
-                        integrator.radiance(ray.origin, ray.direction, context, corners);
-                    if (!isFinite(L)) {  // guard: NaN/Inf never reaches the film (docs/design.md)
-                        ++tileNonFinite[t];
-                        continue;
-                    }
-                    sum += L;
-                    ++kept;
+            for (int x0 = tile.x0; x0 < tile.x1; x0 += kPacketSize) {
+                const int n = std::min(kPacketSize, tile.x1 - x0);
+                for (int i = 0; i < n; ++i) {
+                    const auto k = static_cast<std::size_t>(i);
+                    sum[k] = Color(0.0);
+                    kept[k] = 0;
+                    if (plan.footprints) corners[k] = pixelCorners(camera, x0 + i, y);
                 }
-                result.image.set(x - window.x0, y - window.y0,
-                                 kept > 0 ? sum / static_cast<double>(kept) : Color(0.0));
+                for (int s = 0; s < spp; ++s) {
+                    RayPacket packet;
+                    for (int i = 0; i < n; ++i) {
+                        const Vec2 film = pixelSamplePosition(x0 + i, y, s, spp, options.seed, width);
+                        const CameraRay ray = camera.ray(film.x, film.y);
+                        packet.set(i, ray.origin, ray.direction, std::numeric_limits<double>::infinity());
+                    }
+                    integrator.radiance(packet, context, plan.footprints ? corners.data() : nullptr, L);
+                    for (int i = 0; i < n; ++i) {
+                        const auto k = static_cast<std::size_t>(i);
+                        // guard: NaN/Inf never reaches the film (docs/design.md)
+                        if (!isFinite(L[k])) {
+                            ++tileNonFinite[t];
+                            continue;
+                        }
+                        sum[k] += L[k];
+                        ++kept[k];
+                    }
+                }
+                for (int i = 0; i < n; ++i) {
+                    const auto k = static_cast<std::size_t>(i);
+                    result.image.set(x0 + i - window.x0, y - window.y0,
+                                     kept[k] > 0 ? sum[k] / static_cast<double>(kept[k]) : Color(0.0));
+                }
             }
         }
         context.bench = nullptr;

@@ -1,7 +1,10 @@
 #include "snell/integrators/whitted.h"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
+#include <memory>
+#include <new>
 #include <optional>
 
 #include "bench_probe.h"
@@ -23,6 +26,33 @@ constexpr int kMaxCoincidentFaces = 4;
 // it does not run along the faces of axis-aligned boxes.
 const Vec3 kMediaProbeDir =
     glm::normalize(Vec3(0.2672612, 0.5345225, 0.8017837) + Vec3(1e-3, -2e-3, 0.0));
+
+// Up to kPacketSize objects made in place, for the lanes of a packet that need one: an array
+// of std::optional is cleared whole when it is made (26 kB per packet, callgrind).
+template <typename T>
+class LaneSlots {
+  public:
+    LaneSlots() {}
+    ~LaneSlots() {
+        for (int i = 0; i < kPacketSize; ++i)
+            if (T* t = get(i)) std::destroy_at(t);
+    }
+    LaneSlots(const LaneSlots&) = delete;
+    LaneSlots& operator=(const LaneSlots&) = delete;
+
+    template <typename... Args>
+    T& emplace(int lane, Args&&... args) {
+        made_ |= 1u << lane;
+        return *std::construct_at(slot(lane), std::forward<Args>(args)...);
+    }
+    T* get(int lane) { return (made_ >> lane) & 1u ? std::launder(slot(lane)) : nullptr; }
+
+  private:
+    T* slot(int lane) { return reinterpret_cast<T*>(storage_[static_cast<std::size_t>(lane)].data()); }
+    struct alignas(T) Slot : std::array<std::byte, sizeof(T)> {};
+    std::array<Slot, kPacketSize> storage_;
+    std::uint32_t made_ = 0;
+};
 
 // Glass bounding a medium (a thin-walled sheet has none inside).
 bool isDielectric(const Material& m) {
@@ -76,6 +106,8 @@ WhittedIntegrator::WhittedIntegrator(const Scene& scene, const Accel& accel, con
         }
     }
     cameraMedia_ = mediaAt(scene.camera.position);
+    deferShadows_ = !anyShadowTransmission_ && !layers_.anyTransparent() && !layers_.active() &&
+                    directLights_.size() <= kPacketLights;
 }
 
 MediumStack WhittedIntegrator::mediaAt(const Vec3& p) const {
@@ -133,6 +165,235 @@ Color WhittedIntegrator::radiance(const Vec3& origin, const Vec3& dir, const Med
     return trace(ray, RayKind::Primary, 0, Color(1.0), media, context, probe);
 }
 
+struct WhittedIntegrator::PendingLane {
+    // Made in place by tracePacket (the shading point straight from makeShadingPoint); the
+    // rest is set before it is read, so nothing is cleared for nothing.
+    template <typename MakePoint>
+    PendingLane(const Ray& r, const SurfaceHit& h, MakePoint&& makePoint)
+        : ray(r), hit(h), point(makePoint()) {}
+    Ray ray;
+    SurfaceHit hit;
+    ShadingPoint point;
+    Bsdf bsdf;
+    std::optional<CornerHits> cornerHits;
+    Color absorbed{1.0};  // on the way to the hit (trace())
+    Color throughput{1.0};
+    const MediumStack* media = nullptr;
+    Color L{0.0};  // an opaque hit: emitted and direct light so far; glass: emitted
+    bool glass = false;
+    // Opaque: the shadow-ray origins, the deferred delta lights and the mirror ray.
+    std::optional<ShadowOrigins> origins;  // refers to `point`: a lane is never moved
+    bool deferred = false;
+    DeferredDirectLight<kPacketLights> direct;
+    bool mirrors = false;
+    Spawned mirror;
+    DielectricRays dielectric;  // glass: the reflected and refracted rays
+};
+
+void WhittedIntegrator::radiance(const RayPacket& rays, TraceContext& context,
+                                 const PixelCorners* corners,
+                                 std::array<Color, kPacketSize>& out) const {
+    // Camera rays from elsewhere than the camera position (an orthographic camera) need the
+    // media at each origin: ray by ray.
+    bool fromCamera = true;
+    for (int i = 0; i < kPacketSize; ++i)
+        fromCamera &= !((rays.active >> i) & 1u) ||
+                      rays.origin[static_cast<std::size_t>(i)] == scene_.camera.position;
+    if (!fromCamera) {
+        for (int i = 0; i < kPacketSize; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if ((rays.active >> i) & 1u)
+                out[k] = radiance(rays.origin[k], rays.direction[k], context,
+                                  corners ? corners[k] : PixelCorners{});
+        }
+        return;
+    }
+    LaneSlots<Ray> cameraRays;
+    const Color throughput(1.0);
+    PacketRays lanes;
+    for (int i = 0; i < kPacketSize; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (!((rays.active >> i) & 1u)) continue;
+        Ray& ray = cameraRays.emplace(i);
+        ray.origin = rays.origin[k];
+        ray.dir = rays.direction[k];
+        if (plan_.footprints && corners && corners[k].valid) ray.corners = &corners[k];
+        lanes.set(i, ray, throughput, cameraMedia_);
+    }
+    if (context.bench)
+        return tracePacket(lanes, rays.active, RayKind::Primary, 0, context, *context.bench, out);
+    NoProbe probe;
+    tracePacket(lanes, rays.active, RayKind::Primary, 0, context, probe, out);
+}
+
+template <typename Probe>
+std::uint32_t WhittedIntegrator::occludedLanes(const RayPacket& shadow, TraceContext& context,
+                                               Probe& probe) const {
+    [[maybe_unused]] const auto timer = probe.time(RayKind::Shadow);
+    const int n = std::popcount(shadow.active);
+    for (int i = 0; i < n; ++i) context.counts.add(RayKind::Shadow);
+    std::uint32_t blocked = 0;
+    if (n >= kMinPacketRays) {
+        probe.record(shadow, true, RayKind::Shadow);
+        blocked = accel_.occluded(shadow);
+    } else {
+        for (int i = 0; i < kPacketSize; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (!((shadow.active >> i) & 1u)) continue;
+            probe.record(shadow.origin[k], shadow.direction[k], shadow.tMax[k], true,
+                         RayKind::Shadow);
+            if (accel_.occluded(shadow.origin[k], shadow.direction[k], shadow.tMax[k]))
+                blocked |= 1u << i;
+        }
+    }
+    context.shadowsBlocked += static_cast<std::uint64_t>(std::popcount(blocked));
+    return blocked;
+}
+
+template <typename Probe>
+void WhittedIntegrator::tracePacket(const PacketRays& rays, std::uint32_t active, RayKind kind,
+                                    int depth, TraceContext& context, Probe& probe,
+                                    PacketColors& out) const {
+    const auto isActive = [](std::uint32_t mask, int lane) { return (mask >> lane) & 1u; };
+    if (std::popcount(active) < kMinPacketRays) {
+        for (int i = 0; i < kPacketSize; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (isActive(active, i))
+                out[k] = trace(*rays.ray[k], kind, depth, *rays.throughput[k], *rays.media[k],
+                               context, probe);
+        }
+        return;
+    }
+    LaneSlots<PendingLane> pending;
+    {
+        // What trace() and shade() do for each ray up to its direct light.
+        [[maybe_unused]] const auto timer = probe.time(kind);
+        RayPacket query;
+        for (int i = 0; i < kPacketSize; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (!isActive(active, i)) continue;
+            context.counts.add(kind);
+            query.set(i, rays.ray[k]->origin, rays.ray[k]->dir, kInfinity);
+        }
+        probe.record(query, false, kind);
+        PacketHits hits;
+        accel_.intersect(query, hits);
+        for (int i = 0; i < kPacketSize; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (!isActive(active, i)) continue;
+            const Ray& ray = *rays.ray[k];
+            const Color& throughput = *rays.throughput[k];
+            const MediumStack& media = *rays.media[k];
+            if (!hits[k]) {
+                out[k] = mediumTransmittance(scene_, media, kInfinity) * escaped(ray);
+                continue;
+            }
+            const SurfaceHit hit = refineHit(scene_, ray.origin, ray.dir, *hits[k]);
+            if (layers_.active()) {  // decals and opacity: the layers ray by ray
+                out[k] = traceHit(ray, kind, hit, depth, throughput, media, context, probe);
+                continue;
+            }
+            // traceHit() and shadeHit() up to the lights.
+            if (isSelfHit(ray, hit)) ++context.selfHits;
+            PendingLane& lane = pending.emplace(i, ray, hit, [&] {
+                return makeShadingPoint(scene_, hit, -ray.dir,
+                                        plan_.surfaceFrames || plan_.footprints);
+            });
+            lane.media = &media;
+            lane.absorbed = mediumTransmittance(scene_, media, hit.t);
+            lane.throughput = lane.absorbed != Color(1.0) ? throughput * lane.absorbed : throughput;
+            const Material& material = scene_.materials[static_cast<std::size_t>(hit.material)];
+            lane.bsdf = surfaceBsdf(lane.ray, material, lane.point, lane.cornerHits);
+            lane.L = emittedRadiance(material, lane.point, shading_);
+            const CornerHits* cornerHits = lane.cornerHits ? &*lane.cornerHits : nullptr;
+            if (std::holds_alternative<SmoothDielectricBsdf>(lane.bsdf)) {
+                lane.glass = true;
+                dielectricRays(lane.ray, hit, lane.point, cornerHits, depth, lane.throughput,
+                               media, context, lane.dielectric);
+                continue;
+            }
+            const Vec3 wo = -lane.ray.dir;
+            const ShadowOrigins& origins =
+                lane.origins.emplace(accel_, lane.point, options_.terminatorFix);
+            const Color ambient = ambientReflectance(lane.bsdf) * ambient_;
+            lane.deferred = deferShadows_ && deferDirectLight(directLights_, lane.point, lane.bsdf,
+                                                              wo, ambient, lane.direct);
+            if (!lane.deferred)
+                lane.L += directLight(
+                    directLights_, lane.point, lane.bsdf, wo,
+                    [&](std::size_t, const LightContribution& c) {
+                        return transmission(origins(c), c.sample.wi, c.sample.distance, context,
+                                            probe);
+                    },
+                    ambient);
+        }
+    }
+    // The shadow rays toward each light together (transmission()'s plain case).
+    std::array<std::uint32_t, kPacketLights> blocked{};
+    for (std::size_t light = 0; deferShadows_ && light < directLights_.size(); ++light) {
+        RayPacket shadow;
+        for (int i = 0; i < kPacketSize; ++i) {
+            const PendingLane* lane = pending.get(i);
+            if (!lane || !lane->deferred || !isActive(lane->direct.present, static_cast<int>(light)))
+                continue;
+            const LightContribution& c = lane->direct.contribution(light);
+            shadow.set(i, (*lane->origins)(c), c.sample.wi, c.sample.distance);
+        }
+        if (shadow.active != 0) blocked[light] = occludedLanes(shadow, context, probe);
+    }
+    // The rest of shade() for opaque hits: the direct light summed as directLight() does, the
+    // area lights, and the mirror ray.
+    PacketRays reflected, refracted;
+    std::uint32_t reflecting = 0, refracting = 0;
+    {
+        [[maybe_unused]] const auto timer = probe.time(kind);
+        const auto spawned = [&](PacketRays& to, std::uint32_t& mask, int i, const Spawned& s) {
+            to.set(i, s.ray, s.throughput, *s.media);
+            mask |= 1u << i;
+        };
+        for (int i = 0; i < kPacketSize; ++i) {
+            if (!pending.get(i)) continue;
+            PendingLane& lane = *pending.get(i);
+            if (lane.glass) {
+                if (lane.dielectric.reflected) spawned(reflected, reflecting, i, *lane.dielectric.reflected);
+                if (lane.dielectric.refracted) spawned(refracted, refracting, i, *lane.dielectric.refracted);
+                continue;
+            }
+            if (lane.deferred)
+                lane.L += sumDirectLight(lane.direct, [&](std::size_t light) {
+                    return isActive(blocked[light], i) ? Color(0.0) : Color(1.0);
+                });
+            if (!areaLights_.empty())
+                lane.L += areaLight(lane.point, lane.bsdf, -lane.ray.dir, *lane.origins, context,
+                                    probe);
+            lane.mirrors = mirrorRay(lane.ray, lane.hit, lane.point, lane.bsdf,
+                                     lane.cornerHits ? &*lane.cornerHits : nullptr, depth,
+                                     lane.throughput, *lane.media, lane.mirror);
+            if (lane.mirrors) spawned(reflected, reflecting, i, lane.mirror);
+        }
+    }
+    // The spawned rays, a packet of reflections and one of refractions.
+    PacketColors fromReflected, fromRefracted;
+    if (reflecting)
+        tracePacket(reflected, reflecting, RayKind::Reflection, depth + 1, context, probe,
+                    fromReflected);
+    if (refracting)
+        tracePacket(refracted, refracting, RayKind::Refraction, depth + 1, context, probe,
+                    fromRefracted);
+    [[maybe_unused]] const auto timer = probe.time(kind);
+    for (int i = 0; i < kPacketSize; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if (!pending.get(i)) continue;
+        const PendingLane& lane = *pending.get(i);
+        Color L = lane.L;
+        if (lane.glass)
+            L = L + sumDielectric(lane.dielectric, fromReflected[k], fromRefracted[k]);
+        else if (lane.mirrors)
+            L += lane.mirror.weight * fromReflected[k];
+        out[k] = lane.absorbed != Color(1.0) ? lane.absorbed * L : L;
+    }
+}
+
 Color WhittedIntegrator::transmission(const Vec3& origin, const Vec3& dir, double distance,
                                       TraceContext& context) const {
     NoProbe probe;
@@ -185,7 +446,14 @@ Color WhittedIntegrator::trace(const Ray& ray, RayKind kind, int depth, const Co
     probe.record(ray.origin, ray.dir, kInfinity, false, kind);
     const auto rayHit = accel_.intersect(ray.origin, ray.dir, kInfinity);
     if (!rayHit) return mediumTransmittance(scene_, media, kInfinity) * escaped(ray);
-    const SurfaceHit hit = refineHit(scene_, ray.origin, ray.dir, *rayHit);
+    return traceHit(ray, kind, refineHit(scene_, ray.origin, ray.dir, *rayHit), depth, throughput,
+                    media, context, probe);
+}
+
+template <typename Probe>
+Color WhittedIntegrator::traceHit(const Ray& ray, RayKind kind, const SurfaceHit& hit, int depth,
+                                  const Color& throughput, const MediumStack& media,
+                                  TraceContext& context, Probe& probe) const {
     // Absorption on the way to the hit, inside absorbing glass.
     const Color absorbed = mediumTransmittance(scene_, media, hit.t);
     if (absorbed != Color(1.0))
@@ -249,6 +517,16 @@ Color WhittedIntegrator::layered(const Ray& ray, RayKind kind, const SurfaceHit&
     return L;
 }
 
+Bsdf WhittedIntegrator::surfaceBsdf(const Ray& ray, const Material& material, ShadingPoint& point,
+                                    std::optional<CornerHits>& cornerHits) const {
+    if (ray.corners) {
+        cornerHits = hitTangentPlane(*ray.corners, point);
+        point.footprint = uvFootprint(*cornerHits, point);
+    }
+    applyRelief(material.relief, scene_.textures, point);  // after the footprint: bump reads it
+    return evalMaterial(material, point, shading_);
+}
+
 template <typename Probe>
 Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoint& point,
                                int depth, const Color& throughput, const MediumStack& media,
@@ -256,12 +534,7 @@ Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoi
     const Material& material = scene_.materials[static_cast<std::size_t>(hit.material)];
     const Vec3 wo = -ray.dir;
     std::optional<CornerHits> cornerHits;
-    if (ray.corners) {
-        cornerHits = hitTangentPlane(*ray.corners, point);
-        point.footprint = uvFootprint(*cornerHits, point);
-    }
-    applyRelief(material.relief, scene_.textures, point);  // after the footprint: bump reads it
-    const Bsdf bsdf = evalMaterial(material, point, shading_);
+    const Bsdf bsdf = surfaceBsdf(ray, material, point, cornerHits);
     Color L = emittedRadiance(material, point, shading_);
     if (std::holds_alternative<SmoothDielectricBsdf>(bsdf))
         return L + dielectric(ray, hit, point, cornerHits ? &*cornerHits : nullptr, depth,
@@ -277,27 +550,56 @@ Color WhittedIntegrator::shade(const Ray& ray, const SurfaceHit& hit, ShadingPoi
             return transmission(origins(c), c.sample.wi, c.sample.distance, context, probe);
         },
         ambientReflectance(bsdf) * ambient_);
-    // Area lights: AreaLight::samples stratified shadow rays each (soft shadows).
-    if (!areaLights_.empty())
-        L += stratifiedAreaLight(
-            areaLights_, scene_, shading_, point, bsdf, wo, [&](const LightContribution& c) {
-                const Vec3 origin = origins(c);
-                return transmission(origin, c.sample.wi, origins.reach(c, origin), context, probe);
-            });
+    return shadeAfterDirectLight(ray, hit, point, bsdf, cornerHits ? &*cornerHits : nullptr,
+                                 origins, L, depth, throughput, media, context, probe);
+}
 
+template <typename Probe>
+Color WhittedIntegrator::areaLight(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
+                                   const ShadowOrigins& origins, TraceContext& context,
+                                   Probe& probe) const {
+    // AreaLight::samples stratified shadow rays each (soft shadows).
+    return stratifiedAreaLight(
+        areaLights_, scene_, shading_, point, bsdf, wo, [&](const LightContribution& c) {
+            const Vec3 origin = origins(c);
+            return transmission(origin, c.sample.wi, origins.reach(c, origin), context, probe);
+        });
+}
+
+bool WhittedIntegrator::mirrorRay(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
+                                  const Bsdf& bsdf, const CornerHits* cornerHits, int depth,
+                                  const Color& throughput, const MediumStack& media,
+                                  Spawned& out) const {
     // The ideal mirror: the local model's kr, or the Fresnel weight of a smooth pbr surface
     // (a rough one reflects only the direct light above: its lobe needs --mode mc).
+    const Vec3 wo = -ray.dir;
     const Color kr = mirrorReflectance(bsdf, point, wo);
-    if (!(maxComponent(kr) > 0.0)) return L;
+    if (!(maxComponent(kr) > 0.0)) return false;
     const Color mirrorThroughput = throughput * kr;
-    if (plan_.mirrorReflection && depth < scene_.limits.maxDepth &&
-        maxComponent(mirrorThroughput) > scene_.limits.minContribution) {
-        std::optional<PixelCorners> mirrored;
-        if (cornerHits) mirrored = reflectCorners(*ray.corners, *cornerHits, point);
-        L += kr * trace(spawn(hit, hit.p, point.sideNormal(), mirrorDirection(point, wo),
-                              mirrored ? &*mirrored : nullptr),
-                        RayKind::Reflection, depth + 1, mirrorThroughput, media, context, probe);
-    }
+    if (!plan_.mirrorReflection || depth >= scene_.limits.maxDepth ||
+        !(maxComponent(mirrorThroughput) > scene_.limits.minContribution))
+        return false;
+    if (cornerHits) out.corners = reflectCorners(*ray.corners, *cornerHits, point);
+    out.ray = spawn(hit, hit.p, point.sideNormal(), mirrorDirection(point, wo),
+                    out.corners ? &*out.corners : nullptr);
+    out.weight = kr;
+    out.throughput = mirrorThroughput;
+    out.media = &media;
+    return true;
+}
+
+template <typename Probe>
+Color WhittedIntegrator::shadeAfterDirectLight(const Ray& ray, const SurfaceHit& hit,
+                                               ShadingPoint& point, const Bsdf& bsdf,
+                                               const CornerHits* cornerHits,
+                                               const ShadowOrigins& origins, Color L, int depth,
+                                               const Color& throughput, const MediumStack& media,
+                                               TraceContext& context, Probe& probe) const {
+    if (!areaLights_.empty()) L += areaLight(point, bsdf, -ray.dir, origins, context, probe);
+    Spawned mirror;
+    if (mirrorRay(ray, hit, point, bsdf, cornerHits, depth, throughput, media, mirror))
+        L += mirror.weight * trace(mirror.ray, RayKind::Reflection, depth + 1, mirror.throughput,
+                                   media, context, probe);
     return L;
 }
 
@@ -380,9 +682,44 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
                                     const ShadingPoint& point, const CornerHits* cornerHits,
                                     int depth, const Color& throughput, const MediumStack& media,
                                     TraceContext& context, Probe& probe) const {
-    if (!plan_.refraction || depth >= scene_.limits.maxDepth) return Color(0.0);
+    DielectricRays rays;
+    dielectricRays(ray, hit, point, cornerHits, depth, throughput, media, context, rays);
+    Color reflected(0.0), refracted(0.0);
+    if (const auto& r = rays.reflected)
+        reflected = trace(r->ray, RayKind::Reflection, depth + 1, r->throughput, *r->media,
+                          context, probe);
+    if (const auto& r = rays.refracted)
+        refracted = trace(r->ray, RayKind::Refraction, depth + 1, r->throughput, *r->media,
+                          context, probe);
+    return sumDielectric(rays, reflected, refracted);
+}
+
+Color WhittedIntegrator::sumDielectric(const DielectricRays& rays, const Color& reflected,
+                                       const Color& refracted) {
+    if (!rays.fromZero) return rays.refracted ? rays.refracted->weight * refracted : Color(0.0);
+    Color L(0.0);
+    if (rays.reflected) L += rays.reflected->weight * reflected;
+    if (rays.refracted) L += rays.refracted->weight * refracted;
+    return L;
+}
+
+void WhittedIntegrator::dielectricRays(const Ray& ray, const SurfaceHit& hit,
+                                       const ShadingPoint& point, const CornerHits* cornerHits,
+                                       int depth, const Color& throughput,
+                                       const MediumStack& media, TraceContext& context,
+                                       DielectricRays& out) const {
+    if (!plan_.refraction || depth >= scene_.limits.maxDepth) return;
     const Vec3 wo = -ray.dir;
     const Vec3 sideNormal = point.sideNormal();
+    // The reflected ray with weight R, in the same medium.
+    auto reflect = [&](const Vec3& dir, double R) {
+        Spawned& r = out.reflected.emplace();
+        if (cornerHits) r.corners = reflectCorners(*ray.corners, *cornerHits, point);
+        r.ray = spawn(hit, hit.p, sideNormal, dir, r.corners ? &*r.corners : nullptr);
+        r.weight = Color(R);
+        r.throughput = throughput * R;
+        r.media = &media;
+    };
     if (const Material& sheet = scene_.materials[static_cast<std::size_t>(hit.material)];
         sheet.thinGlass()) {
         // A thin sheet (GlassMaterial::thinWalled): its two faces reflect thinSlabReflectance,
@@ -391,61 +728,53 @@ Color WhittedIntegrator::dielectric(const Ray& ray, const SurfaceHit& hit,
         const double R = split.transmitted ? thinSlabReflectance(split.reflectance) : 1.0;
         const Color weight = (1.0 - R) * materialColor(sheet, ColorSlot::Transmittance,
                                                        sheet.glass()->tint, point, shading_);
-        Color L(0.0);
-        if (maxComponent(throughput * R) > scene_.limits.minContribution) {
-            std::optional<PixelCorners> reflected;
-            if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
-            L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
-                                 reflected ? &*reflected : nullptr),
-                           RayKind::Reflection, depth + 1, throughput * R, media, context, probe);
+        if (maxComponent(throughput * R) > scene_.limits.minContribution) reflect(split.reflected, R);
+        if (maxComponent(throughput * weight) > scene_.limits.minContribution) {
+            Spawned& t = out.refracted.emplace();
+            t.ray = spawn(hit, hit.p, sideNormal, ray.dir, ray.corners);
+            t.weight = weight;
+            t.throughput = throughput * weight;
+            t.media = &media;
         }
-        if (maxComponent(throughput * weight) > scene_.limits.minContribution)
-            L += weight * trace(spawn(hit, hit.p, sideNormal, ray.dir, ray.corners),
-                                RayKind::Refraction, depth + 1, throughput * weight, media, context,
-                                probe);
-        return L;
+        return;
     }
-    const Interface face = crossInterface(ray, hit, media, context);
+    const Interface& face = out.face.emplace(crossInterface(ray, hit, media, context));
     const double eta = face.etaT / face.etaI;
-    Color L(0.0);
     if (eta == 1.0) {
         // Index-matched (an IOR-1 object, or a face inside a medium that outranks it): no
         // reflection, no bending, only the colour.
+        out.fromZero = false;
         const Color weight = face.transmittance;
         const Color passThroughput = throughput * weight;
-        if (maxComponent(passThroughput) <= scene_.limits.minContribution) return L;
-        return weight * trace(spawn(hit, face.farPoint, sideNormal, ray.dir, ray.corners),
-                              RayKind::Refraction, depth + 1, passThroughput, face.beyond, context,
-                              probe);
+        if (maxComponent(passThroughput) <= scene_.limits.minContribution) return;
+        Spawned& t = out.refracted.emplace();
+        t.ray = spawn(hit, face.farPoint, sideNormal, ray.dir, ray.corners);
+        t.weight = weight;
+        t.throughput = passThroughput;
+        t.media = &face.beyond;
+        return;
     }
     // The shading normal bends both rays (materials/bsdf.h, splitDielectric).
     const DielectricSplit split = splitDielectric(point, wo, eta);
     const double R = split.reflectance;
-    const Color reflectedThroughput = throughput * R;
-    if (maxComponent(reflectedThroughput) > scene_.limits.minContribution) {
-        std::optional<PixelCorners> reflected;
-        if (cornerHits) reflected = reflectCorners(*ray.corners, *cornerHits, point);
-        L += R * trace(spawn(hit, hit.p, sideNormal, split.reflected,
-                             reflected ? &*reflected : nullptr),
-                       RayKind::Reflection, depth + 1, reflectedThroughput, media, context, probe);
-    }
+    if (maxComponent(throughput * R) > scene_.limits.minContribution) reflect(split.reflected, R);
     if (!split.transmitted) {
         ++context.totalInternalReflections;
-        return L;
+        return;
     }
     // Radiance crossing the interface scales by T / eta^2 (docs/numerics.md, "Radiance
     // across an interface").
     const Color weight = face.transmittance * ((1.0 - R) / (eta * eta));
     const Color refractedThroughput = throughput * weight;
     if (maxComponent(refractedThroughput) > scene_.limits.minContribution) {
-        std::optional<PixelCorners> refracted;
-        if (cornerHits) refracted = refractCorners(*ray.corners, *cornerHits, point, eta);
-        L += weight * trace(spawn(hit, face.farPoint, sideNormal, *split.transmitted,
-                                  refracted ? &*refracted : nullptr),
-                            RayKind::Refraction, depth + 1, refractedThroughput, face.beyond,
-                            context, probe);
+        Spawned& t = out.refracted.emplace();
+        if (cornerHits) t.corners = refractCorners(*ray.corners, *cornerHits, point, eta);
+        t.ray = spawn(hit, face.farPoint, sideNormal, *split.transmitted,
+                      t.corners ? &*t.corners : nullptr);
+        t.weight = weight;
+        t.throughput = refractedThroughput;
+        t.media = &face.beyond;
     }
-    return L;
 }
 
 }  // namespace snell

@@ -5,7 +5,9 @@
 // all coordinates are taken relative to a frame origin (the centre of the scene's
 // bounds) in double before they are rounded to float. Hits come back as a float
 // distance plus the primitive; refine.h turns them into exact double hit points.
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -29,8 +31,35 @@ struct RecordedRay {
     Vec3 direction;
     double tMax;
     bool shadow;  // occlusion query rather than closest hit
+    // Rays queried together as one RayPacket: how many (0: a single query) and this ray's
+    // place among them; the rays of a packet are recorded one after the other.
+    std::uint8_t packetRays = 0, packetIndex = 0;
     int tag = 0;  // the caller's label (the integrators store their RayKind)
 };
+
+// Up to kPacketSize rays queried together (rtcIntersect8 / rtcOccluded8): each gets the
+// answer its single query would give, for less work per ray when the rays are coherent
+// (neighbouring camera rays, their shadow rays toward one light).
+inline constexpr int kPacketSize = 8;
+struct RayPacket {
+    // Set for the active lanes only (not cleared: one is made for every query).
+    std::array<Vec3, kPacketSize> origin;
+    std::array<Vec3, kPacketSize> direction;  // unit
+    std::array<double, kPacketSize> tMax;
+    std::uint32_t active = 0;  // bit i: lane i holds a ray
+
+    void set(int lane, const Vec3& o, const Vec3& d, double t) {
+        const auto i = static_cast<std::size_t>(lane);
+        origin[i] = o;
+        direction[i] = d;
+        tMax[i] = t;
+        active |= 1u << lane;
+    }
+};
+using PacketHits = std::array<std::optional<RayHit>, kPacketSize>;
+
+// How `traceRaw` replays a recording: every ray alone, or the packets as they were recorded.
+enum class RawQueries { Single, AsRecorded };
 
 struct AccelStats {
     double buildSeconds = 0.0;
@@ -59,6 +88,10 @@ class Accel {
                             std::span<RayHit> out) const;
     // Whether anything blocks the segment (0, tMax).
     bool occluded(const Vec3& origin, const Vec3& direction, double tMax) const;
+    // The packet versions: the closest hit of every active lane (inactive lanes: none), and
+    // the active lanes whose segment is blocked (bit i for lane i).
+    void intersect(const RayPacket& rays, PacketHits& hits) const;
+    std::uint32_t occluded(const RayPacket& rays) const;
 
     // Moves an exact surface point off its surface, to the side `direction` leaves on,
     // by a few float32 ulps of the point's magnitude in the BVH frame plus the size of
@@ -73,9 +106,12 @@ class Accel {
     // The largest coordinate of p in the BVH frame, metres (what the offsets scale with).
     double frameMagnitude(const Vec3& p) const;
 
-    // Traces recorded rays through plain rtcIntersect1 / rtcOccluded1, with no shading
-    // or bookkeeping; returns the number of hits (so the work cannot be optimised away).
-    std::size_t traceRaw(std::span<const RecordedRay> rays) const;
+    // Traces recorded rays through plain rtcIntersect1 / rtcOccluded1 (RawQueries::Single) or
+    // through the packets they were recorded in (rtcIntersect8 / rtcOccluded8 for those, a
+    // packet cut short where `rays` ends), with no shading or bookkeeping; returns the number
+    // of hits (so the work cannot be optimised away).
+    std::size_t traceRaw(std::span<const RecordedRay> rays,
+                         RawQueries queries = RawQueries::Single) const;
 
     const AccelStats& stats() const { return stats_; }
     const Vec3& frameOrigin() const { return frameOrigin_; }

@@ -12,7 +12,9 @@
 // describes the rules, shadow rays through glass and the stiff cases. Materials become
 // BSDFs under BsdfScope::Specular (materials/bsdf.h) and direct light follows
 // shading/direct_light.h, as in every renderer.
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "snell/accel/accel.h"
@@ -28,6 +30,7 @@
 namespace snell {
 
 struct BenchProbe;  // src/integrators/bench_probe.h: what `snell bench` measures
+class ShadowOrigins;  // src/integrators/shadow_origin.h
 
 // Per-thread state of one render: counters, and the bench's probe when it measures.
 struct TraceContext {
@@ -63,6 +66,14 @@ class WhittedIntegrator {
     Color radiance(const Vec3& origin, const Vec3& dir, const MediumStack& media,
                    TraceContext& context, const PixelCorners& corners = {}) const;
 
+    // Up to kPacketSize camera rays at once (active lanes of `rays`, tMax ignored): one Embree
+    // packet for the rays and, where their first hits are lit by the delta lights alone
+    // through plain shadow rays, one packet per light for those; everything after the first
+    // hit's direct light is traced ray by ray. out[i] is radiance(rays.origin[i],
+    // rays.direction[i], context, corners[i]) to the last bit (corners: null, or one per lane).
+    void radiance(const RayPacket& rays, TraceContext& context, const PixelCorners* corners,
+                  std::array<Color, kPacketSize>& out) const;
+
     // The dielectric objects containing p, outermost first: a probe ray from p counts the
     // faces it leaves without having entered them.
     MediumStack mediaAt(const Vec3& p) const;
@@ -95,6 +106,68 @@ class WhittedIntegrator {
         double featureSize = 0.0;
         Color transmittance{1.0};  // product over the faces crossed
     };
+    // The rays of a packet and the path state trace() takes with each, for the lanes of the
+    // packet's `active` mask (nothing is made for the others: this is made for every packet).
+    struct PacketRays {
+        std::array<const Ray*, kPacketSize> ray;
+        std::array<const Color*, kPacketSize> throughput;
+        std::array<const MediumStack*, kPacketSize> media;
+        void set(int lane, const Ray& r, const Color& t, const MediumStack& m) {
+            const auto k = static_cast<std::size_t>(lane);
+            ray[k] = &r;
+            throughput[k] = &t;
+            media[k] = &m;
+        }
+    };
+    using PacketColors = std::array<Color, kPacketSize>;
+    // A hit of a packet while its shadow rays and the rays it spawns are traced in packets.
+    struct PendingLane;
+    // trace() for the active lanes of `rays`, all of one kind at one depth, bit for bit: one
+    // query for the rays, one per light for the shadow rays of their hits, one for the
+    // mirror and Fresnel reflections they spawn and one for the refractions (each a
+    // packet, or ray by ray when fewer than kMinPacketRays rays share it).
+    template <typename Probe>
+    void tracePacket(const PacketRays& rays, std::uint32_t active, RayKind kind, int depth,
+                     TraceContext& context, Probe& probe, PacketColors& out) const;
+    // Which of the active lanes of `shadow` are blocked (transmission()'s plain case).
+    template <typename Probe>
+    std::uint32_t occludedLanes(const RayPacket& shadow, TraceContext& context,
+                                Probe& probe) const;
+    // What trace() does after its query: absorption on the way and the hit's radiance.
+    template <typename Probe>
+    Color traceHit(const Ray& ray, RayKind kind, const SurfaceHit& hit, int depth,
+                   const Color& throughput, const MediumStack& media, TraceContext& context,
+                   Probe& probe) const;
+    // A ray a hit spawns: its radiance is weighted by `weight`.
+    struct Spawned {
+        Ray ray;
+        Color weight{0.0};
+        Color throughput{0.0};
+        const MediumStack* media = nullptr;
+        std::optional<PixelCorners> corners;  // the ray's own corner rays (ray.corners)
+        Spawned() {}
+    };
+    // The rays a dielectric hit spawns and how their radiance adds up (dielectric()).
+    struct DielectricRays {
+        std::optional<Interface> face;
+        std::optional<Spawned> reflected, refracted;
+        bool fromZero = true;  // 0 + R L_r + T L_t; else T L_t alone (an index-matched face)
+        DielectricRays() {}
+    };
+    // Fills `out` (never moved afterwards: the rays point into it).
+    void dielectricRays(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
+                        const CornerHits* cornerHits, int depth, const Color& throughput,
+                        const MediumStack& media, TraceContext& context,
+                        DielectricRays& out) const;
+    static Color sumDielectric(const DielectricRays& rays, const Color& reflected,
+                              const Color& refracted);
+    // The ideal mirror ray of an opaque hit, if it spawns one (shadeAfterDirectLight).
+    bool mirrorRay(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
+                   const Bsdf& bsdf, const CornerHits* cornerHits, int depth,
+                   const Color& throughput, const MediumStack& media, Spawned& out) const;
+    // The BSDF at a hit: the footprint and relief first (what shade does before the lights).
+    Bsdf surfaceBsdf(const Ray& ray, const Material& material, ShadingPoint& point,
+                     std::optional<CornerHits>& cornerHits) const;
     Ray spawn(const SurfaceHit& hit, const Vec3& point, const Vec3& sideNormal, const Vec3& dir,
               const PixelCorners* corners) const;
     template <typename Probe>
@@ -116,6 +189,17 @@ class WhittedIntegrator {
     Color shade(const Ray& ray, const SurfaceHit& hit, ShadingPoint& point, int depth,
                 const Color& throughput, const MediumStack& media, TraceContext& context,
                 Probe& probe) const;
+    // The area lights at an opaque hit, their shadow rays traced one by one.
+    template <typename Probe>
+    Color areaLight(const ShadingPoint& point, const Bsdf& bsdf, const Vec3& wo,
+                    const ShadowOrigins& origins, TraceContext& context, Probe& probe) const;
+    // What shade adds after the delta lights: the area lights and the mirror.
+    template <typename Probe>
+    Color shadeAfterDirectLight(const Ray& ray, const SurfaceHit& hit, ShadingPoint& point,
+                                const Bsdf& bsdf, const CornerHits* cornerHits,
+                                const ShadowOrigins& origins, Color L, int depth,
+                                const Color& throughput, const MediumStack& media,
+                                TraceContext& context, Probe& probe) const;
     Color escaped(const Ray& ray) const;
     template <typename Probe>
     Color dielectric(const Ray& ray, const SurfaceHit& hit, const ShadingPoint& point,
@@ -143,6 +227,14 @@ class WhittedIntegrator {
     std::vector<bool> touchesOtherDielectric_;
     bool anyShadowTransmission_ = false;
     MediumStack cameraMedia_;
+    // The lights a packet's shadow rays go to together, at most (more: ray by ray).
+    static constexpr std::size_t kPacketLights = 8;
+    // Fewer rays than this in a packet are queried one by one (a packet query costs more).
+    static constexpr int kMinPacketRays = 2;
+    // The first hits of camera packets defer their direct light to shadow packets: every
+    // shadow ray is a plain occlusion query (no shadow_transmission glass, nothing partly
+    // transparent, no decals) and there are at most kPacketLights delta lights.
+    bool deferShadows_ = false;
 };
 
 }  // namespace snell

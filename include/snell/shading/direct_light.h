@@ -11,8 +11,12 @@
 // smooth-surface point (ShadingPoint::pSmooth) so the triangle itself does not shadow it:
 // no shadow-terminator steps. A surface that transmits diffusely (rough and milk glass)
 // is lit from both sides, wherever the shading frame agrees with the geometric side.
+#include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <optional>
 #include <vector>
 
@@ -92,6 +96,59 @@ Color directLight(const std::vector<const Light*>& lights, const ShadingPoint& p
         const Color T = visibility(i, *c);
         if (maxComponent(T) <= 0.0) continue;
         L += T * c->value;
+    }
+    return L;
+}
+
+// directLight in two halves, for a renderer that traces the shadow rays of several points
+// together (the Whitted tracer's ray packets): deferDirectLight stores each light's
+// contribution, sumDirectLight adds them up with their visibilities in directLight's order, so
+// the result is directLight's to the last bit. Up to N lights (deferDirectLight says false
+// beyond, and the renderer calls directLight instead).
+template <std::size_t N>
+class DeferredDirectLight {
+  public:
+    static_assert(N <= 32);
+    std::uint32_t present = 0;  // bit i: light i reaches the point before visibility
+    std::size_t lights = 0;
+    Color base{0.0};
+
+    // Light i's contribution (present only): stored in place, never cleared beforehand.
+    const LightContribution& contribution(std::size_t i) const {
+        return *std::launder(reinterpret_cast<const LightContribution*>(storage_.data()) + i);
+    }
+    void setContribution(std::size_t i, const LightContribution& c) {
+        std::construct_at(reinterpret_cast<LightContribution*>(storage_.data()) + i, c);
+        present |= 1u << i;
+    }
+
+  private:
+    alignas(LightContribution) std::array<std::byte, N * sizeof(LightContribution)> storage_;
+};
+
+template <std::size_t N>
+bool deferDirectLight(const std::vector<const Light*>& lights, const ShadingPoint& point,
+                      const Bsdf& bsdf, const Vec3& wo, const Color& base,
+                      DeferredDirectLight<N>& out) {
+    if (lights.size() > N) return false;
+    out.present = 0;
+    out.lights = lights.size();
+    out.base = base;
+    if (!hasNonDeltaLobes(bsdf)) return true;
+    for (std::size_t i = 0; i < lights.size(); ++i)
+        if (const auto c = unshadowedLight(*lights[i], point, bsdf, wo)) out.setContribution(i, *c);
+    return true;
+}
+
+// The sum of directLight, asking visibility(index) about every light present.
+template <std::size_t N, typename Visibility>
+Color sumDirectLight(const DeferredDirectLight<N>& deferred, Visibility&& visibility) {
+    Color L = deferred.base;
+    for (std::size_t i = 0; i < deferred.lights; ++i) {
+        if (!((deferred.present >> i) & 1u)) continue;
+        const Color T = visibility(i);
+        if (maxComponent(T) <= 0.0) continue;
+        L += T * deferred.contribution(i).value;
     }
     return L;
 }

@@ -34,6 +34,15 @@ add_library(snell_lib STATIC ${SNELL_LIB_SOURCES})
 target_include_directories(snell_lib PUBLIC ${PROJECT_SOURCE_DIR}/include
                                      PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(snell_lib PRIVATE ${SNELL_WARNINGS})
+# GCC's generic x86-64 tuning clears and copies 32 bytes to 8 kB with `rep stos` / `rep movs`,
+# whose start-up costs dozens of cycles: the tracer's small structs (rays, hits, shading
+# points) paid it at every ray (perf: 5% of `snell bench`'s pipeline time,
+# docs/performance.md). Unrolled moves up to 256 bytes instead; the results are the same.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+    target_compile_options(snell_lib PRIVATE
+        -mmemset-strategy=unrolled_loop:256:noalign,libcall:-1:noalign
+        -mmemcpy-strategy=unrolled_loop:256:noalign,libcall:-1:noalign)
+endif()
 target_compile_definitions(snell_lib PUBLIC GLM_ENABLE_EXPERIMENTAL)
 # No public header includes nlohmann/json.hpp: JSON is an implementation detail of the library.
 target_link_libraries(snell_lib

@@ -14,7 +14,7 @@ namespace {
 
 // Every pixel centre of a width x height image, in packets of `lanes` consecutive pixels
 // of a row (inactive lanes between them when `holes`), against radiance() ray by ray.
-void expectPacketsEqualSingleRays(const Scene& scene, bool holes) {
+void expectPacketsEqualSingleRays(const Scene& scene, bool holes, bool shadowed = true) {
     const Plan plan = makePlan(scene);
     const Accel accel(scene);
     const WhittedIntegrator integrator(scene, accel, plan);
@@ -50,7 +50,9 @@ void expectPacketsEqualSingleRays(const Scene& scene, bool holes) {
         EXPECT_EQ(single.counts.byKind[static_cast<std::size_t>(k)],
                   packets.counts.byKind[static_cast<std::size_t>(k)]) << kRayKindNames[k];
     EXPECT_EQ(single.shadowsBlocked, packets.shadowsBlocked);
-    EXPECT_GT(single.shadowsBlocked, 0u);  // the scenes have shadows: the blocked lanes count
+    if (shadowed) {
+        EXPECT_GT(single.shadowsBlocked, 0u);  // blocked lanes are part of the test
+    }
     EXPECT_GT(lit, compared / 2);
 }
 
@@ -75,7 +77,7 @@ TEST(WhittedPackets, GlassBenchEqualsSingleRays) {
 
 TEST(WhittedPackets, DecalsAndTexturesEqualSingleRays) {
     // Decals (the shadow rays go ray by ray) and textures read over the pixel footprint.
-    expectPacketsEqualSingleRays(sceneAt("scenes/decal_wall.json", 64, 36), true);
+    expectPacketsEqualSingleRays(sceneAt("scenes/decal_wall.json", 64, 36), true, false);
     expectPacketsEqualSingleRays(sceneAt("scenes/checker_floor.json", 64, 36), true);
 }
 

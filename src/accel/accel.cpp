@@ -62,6 +62,39 @@ void ignoreObjectsFilter(const RTCFilterFunctionNArguments* args) {
     }
 }
 
+float floatTMax(double tMax) {
+    return tMax < std::numeric_limits<float>::max() ? static_cast<float>(tMax)
+                                                    : std::numeric_limits<float>::infinity();
+}
+
+// Lane i of a packet, exactly as makeRay would make the ray (o in the BVH frame).
+void setLane(RTCRayHit8& rh, int i, const Vec3& o, const Vec3& d, double tMax) {
+    rh.ray.org_x[i] = static_cast<float>(o.x);
+    rh.ray.org_y[i] = static_cast<float>(o.y);
+    rh.ray.org_z[i] = static_cast<float>(o.z);
+    rh.ray.tnear[i] = 0.0f;
+    rh.ray.dir_x[i] = static_cast<float>(d.x);
+    rh.ray.dir_y[i] = static_cast<float>(d.y);
+    rh.ray.dir_z[i] = static_cast<float>(d.z);
+    rh.ray.time[i] = 0.0f;
+    rh.ray.tfar[i] = floatTMax(tMax);
+    rh.ray.mask[i] = 0xFFFFFFFFu;
+    rh.ray.id[i] = 0;
+    rh.ray.flags[i] = 0;
+    rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// The active lanes of `rays`, in the BVH frame whose origin is `frameOrigin`.
+void setLanes(const RayPacket& rays, const Vec3& frameOrigin, RTCRayHit8& rh) {
+    for (int i = 0; i < kPacketSize; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        if ((rays.active >> i) & 1u)
+            setLane(rh, i, rays.origin[k] - frameOrigin, rays.direction[k], rays.tMax[k]);
+    }
+}
+
 }  // namespace
 
 struct Accel::Impl {
@@ -91,30 +124,6 @@ struct Accel::Impl {
         rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         return rh;
-    }
-
-    // Lane i of a packet, exactly as makeRay would make the ray (o in the BVH frame).
-    static void setLane(RTCRayHit8& rh, int i, const Vec3& o, const Vec3& d, double tMax) {
-        rh.ray.org_x[i] = static_cast<float>(o.x);
-        rh.ray.org_y[i] = static_cast<float>(o.y);
-        rh.ray.org_z[i] = static_cast<float>(o.z);
-        rh.ray.tnear[i] = 0.0f;
-        rh.ray.dir_x[i] = static_cast<float>(d.x);
-        rh.ray.dir_y[i] = static_cast<float>(d.y);
-        rh.ray.dir_z[i] = static_cast<float>(d.z);
-        rh.ray.time[i] = 0.0f;
-        rh.ray.tfar[i] = floatTMax(tMax);
-        rh.ray.mask[i] = 0xFFFFFFFFu;
-        rh.ray.id[i] = 0;
-        rh.ray.flags[i] = 0;
-        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.primID[i] = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-    }
-
-    static float floatTMax(double tMax) {
-        return tMax < std::numeric_limits<float>::max() ? static_cast<float>(tMax)
-                                                        : std::numeric_limits<float>::infinity();
     }
 };
 
@@ -241,18 +250,15 @@ namespace {
 // Embree's packet validity mask: -1 for an active lane, 0 for an inactive one.
 std::array<int, kPacketSize> validLanes(std::uint32_t active) {
     std::array<int, kPacketSize> valid{};
-    for (int i = 0; i < kPacketSize; ++i) valid[static_cast<std::size_t>(i)] = (active >> i) & 1u ? -1 : 0;
+    for (int i = 0; i < kPacketSize; ++i)
+        valid[static_cast<std::size_t>(i)] = (active >> i) & 1u ? -1 : 0;
     return valid;
 }
 }  // namespace
 
 void Accel::intersect(const RayPacket& rays, PacketHits& hits) const {
     alignas(32) RTCRayHit8 rh;
-    for (int i = 0; i < kPacketSize; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        if ((rays.active >> i) & 1u)
-            Impl::setLane(rh, i, rays.origin[k] - frameOrigin_, rays.direction[k], rays.tMax[k]);
-    }
+    setLanes(rays, frameOrigin_, rh);
     alignas(32) const std::array<int, kPacketSize> valid = validLanes(rays.active);
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -270,11 +276,7 @@ void Accel::intersect(const RayPacket& rays, PacketHits& hits) const {
 
 std::uint32_t Accel::occluded(const RayPacket& rays) const {
     alignas(32) RTCRayHit8 rh;
-    for (int i = 0; i < kPacketSize; ++i) {
-        const auto k = static_cast<std::size_t>(i);
-        if ((rays.active >> i) & 1u)
-            Impl::setLane(rh, i, rays.origin[k] - frameOrigin_, rays.direction[k], rays.tMax[k]);
-    }
+    setLanes(rays, frameOrigin_, rh);
     alignas(32) const std::array<int, kPacketSize> valid = validLanes(rays.active);
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -326,7 +328,7 @@ std::size_t Accel::traceRaw(std::span<const RecordedRay> rays, RawQueries querie
             alignas(32) std::array<int, kPacketSize> valid{};
             for (std::size_t k = 0; k < n; ++k) {
                 const RecordedRay& r = rays[i + k];
-                Impl::setLane(rh, static_cast<int>(k), r.origin - frameOrigin_, r.direction,
+                setLane(rh, static_cast<int>(k), r.origin - frameOrigin_, r.direction,
                               r.tMax);
                 valid[k] = -1;
             }

@@ -4,7 +4,6 @@
 // nested rays excluded). The tracer is instantiated with BenchProbe for the bench and with
 // NoProbe for every other render, so none of this is on the normal hot path.
 #include <array>
-#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -74,8 +73,8 @@ struct BenchProbe {
     // The active lanes of one packet query, in lane order.
     void record(const RayPacket& rays, bool shadow, RayKind kind) {
         if (!recorded) return;
-        const int n = std::popcount(rays.active);
-        int index = 0;
+        int n = 0, index = 0;
+        for (int i = 0; i < kPacketSize; ++i) n += (rays.active >> i) & 1u;
         for (int i = 0; i < kPacketSize; ++i) {
             if (!((rays.active >> i) & 1u)) continue;
             const auto k = static_cast<std::size_t>(i);

@@ -1,7 +1,6 @@
 #include "snell/integrators/whitted.h"
 
 #include <algorithm>
-#include <bit>
 #include <limits>
 #include <memory>
 #include <new>
@@ -53,6 +52,13 @@ class LaneSlots {
     std::array<Slot, kPacketSize> storage_;
     std::uint32_t made_ = 0;
 };
+
+// How many lanes a mask holds (std::popcount is a library call without -mpopcnt).
+int laneCount(std::uint32_t mask) {
+    int n = 0;
+    for (; mask != 0; mask &= mask - 1) ++n;
+    return n;
+}
 
 // Glass bounding a medium (a thin-walled sheet has none inside).
 bool isDielectric(const Material& m) {
@@ -171,7 +177,7 @@ struct WhittedIntegrator::PendingLane {
     template <typename MakePoint>
     PendingLane(const Ray& r, const SurfaceHit& h, MakePoint&& makePoint)
         : ray(r), hit(h), point(makePoint()) {}
-    Ray ray;
+    const Ray& ray;  // the packet's, alive until the packet is done
     SurfaceHit hit;
     ShadingPoint point;
     Bsdf bsdf;
@@ -230,7 +236,7 @@ template <typename Probe>
 std::uint32_t WhittedIntegrator::occludedLanes(const RayPacket& shadow, TraceContext& context,
                                                Probe& probe) const {
     [[maybe_unused]] const auto timer = probe.time(RayKind::Shadow);
-    const int n = std::popcount(shadow.active);
+    const int n = laneCount(shadow.active);
     for (int i = 0; i < n; ++i) context.counts.add(RayKind::Shadow);
     std::uint32_t blocked = 0;
     if (n >= kMinPacketRays) {
@@ -246,7 +252,7 @@ std::uint32_t WhittedIntegrator::occludedLanes(const RayPacket& shadow, TraceCon
                 blocked |= 1u << i;
         }
     }
-    context.shadowsBlocked += static_cast<std::uint64_t>(std::popcount(blocked));
+    context.shadowsBlocked += static_cast<std::uint64_t>(laneCount(blocked));
     return blocked;
 }
 
@@ -255,7 +261,7 @@ void WhittedIntegrator::tracePacket(const PacketRays& rays, std::uint32_t active
                                     int depth, TraceContext& context, Probe& probe,
                                     PacketColors& out) const {
     const auto isActive = [](std::uint32_t mask, int lane) { return (mask >> lane) & 1u; };
-    if (std::popcount(active) < kMinPacketRays) {
+    if (laneCount(active) < kMinPacketRays) {
         for (int i = 0; i < kPacketSize; ++i) {
             const auto k = static_cast<std::size_t>(i);
             if (isActive(active, i))

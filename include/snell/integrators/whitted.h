@@ -66,11 +66,11 @@ class WhittedIntegrator {
     Color radiance(const Vec3& origin, const Vec3& dir, const MediumStack& media,
                    TraceContext& context, const PixelCorners& corners = {}) const;
 
-    // Up to kPacketSize camera rays at once (active lanes of `rays`, tMax ignored): one Embree
-    // packet for the rays and, where their first hits are lit by the delta lights alone
-    // through plain shadow rays, one packet per light for those; everything after the first
-    // hit's direct light is traced ray by ray. out[i] is radiance(rays.origin[i],
-    // rays.direction[i], context, corners[i]) to the last bit (corners: null, or one per lane).
+    // Up to kPacketSize camera rays at once (active lanes of `rays`, tMax ignored), traced in
+    // Embree packets: the rays, their hits' shadow rays toward each delta light, and the
+    // reflections and refractions they spawn, level by level (tracePacket). out[i] is
+    // radiance(rays.origin[i], rays.direction[i], context, corners[i]) to the last bit
+    // (corners: null, or one per lane).
     void radiance(const RayPacket& rays, TraceContext& context, const PixelCorners* corners,
                   std::array<Color, kPacketSize>& out) const;
 
@@ -231,9 +231,9 @@ class WhittedIntegrator {
     static constexpr std::size_t kPacketLights = 8;
     // Fewer rays than this in a packet are queried one by one (a packet query costs more).
     static constexpr int kMinPacketRays = 2;
-    // The first hits of camera packets defer their direct light to shadow packets: every
-    // shadow ray is a plain occlusion query (no shadow_transmission glass, nothing partly
-    // transparent, no decals) and there are at most kPacketLights delta lights.
+    // The hits of a packet defer their delta lights to shadow packets: every shadow ray is a
+    // plain occlusion query (no shadow_transmission glass, nothing partly transparent, no
+    // decals) and there are at most kPacketLights delta lights.
     bool deferShadows_ = false;
 };
 

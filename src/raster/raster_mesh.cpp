@@ -158,8 +158,8 @@ RasterMesh averageVertexNormals(const std::vector<Vec3>& positions,
                 out.normals.push_back(n);
                 if (withUvs) out.uvs.push_back(uv);
                 if (withColors) out.colors.push_back(color);
-                for (std::size_t k = 0; k < extraUvs.size(); ++k)
-                    out.extraUvs[k].push_back(extraUvs[k][triangles[f][c]]);
+                for (std::size_t set = 0; set < extraUvs.size(); ++set)
+                    out.extraUvs[set].push_back(extraUvs[set][triangles[f][c]]);
                 cache.push_back({n, uv, color, vertex, triangles[f][c]});
             }
             out.triangles[f][c] = vertex;

@@ -118,6 +118,15 @@ TEST(PbrTransmission, GlassLobeFollowsRoughnessAndScope) {
         EXPECT_FALSE(std::get<PbrTransmissionBsdf>(b).rough());
         EXPECT_EQ(smoothGlassLobe(b).weight, 1.0);
     }
+    // A rough sheet or solid of the outside's index (1 here) is no interface: light passes it
+    // unbent and unblurred, so its glass lobe is the smooth one.
+    for (bool thin : {true, false}) {
+        Material matched = pbrMaterial(0.0, 0.5, 1.0, thin);
+        matched.as<PbrMaterial>()->ior = 1.0;
+        EXPECT_FALSE(std::get<PbrTransmissionBsdf>(bsdfOf(matched, point)).rough()) << thin;
+        Material sheet = pbrMaterial(0.0, 0.5, 1.0, thin);
+        EXPECT_TRUE(std::get<PbrTransmissionBsdf>(bsdfOf(sheet, point)).rough()) << thin;
+    }
 }
 
 // --- Chi-square of the mixture's sampler against pdfBsdf ---------------------------------

@@ -74,10 +74,12 @@ Bsdf pbrWithTransmission(const Material& material, const PbrMaterial& m,
     pbr.ambient *= 1.0 - w;
     b.reflection = pbr;
     // The glass lobe is rough where Monte Carlo draws rough lobes, the roughness is not
-    // effectively smooth and an interface is there (a solid of the outside's index is none).
+    // effectively smooth and an interface is there: a solid or a sheet of the outside's
+    // index has none, so its microfacets neither bend nor blur (the Khronos Sample Viewer's
+    // roughness also vanishes at index 1).
     const double alpha = pbr.lobes.alpha;
     if (context.scope == BsdfScope::Full && !effectivelySmooth(alpha) &&
-        (m.thinWalled || m.ior != context.outsideIor))
+        m.ior != context.outsideIor)
         b.alpha = alpha;
     return b;
 }

@@ -328,8 +328,7 @@ std::size_t Accel::traceRaw(std::span<const RecordedRay> rays, RawQueries querie
             alignas(32) std::array<int, kPacketSize> valid{};
             for (std::size_t k = 0; k < n; ++k) {
                 const RecordedRay& r = rays[i + k];
-                setLane(rh, static_cast<int>(k), r.origin - frameOrigin_, r.direction,
-                              r.tMax);
+                setLane(rh, static_cast<int>(k), r.origin - frameOrigin_, r.direction, r.tMax);
                 valid[k] = -1;
             }
             if (first.shadow) {

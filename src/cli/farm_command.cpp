@@ -356,7 +356,8 @@ Command addFarmCommand(CLI::App& app) {
         ->add_option("--mode", args->mode,
                      "Renderer: whitted, raster or mc (default: as snell render chooses)")
         ->check(CLI::IsMember({"whitted", "raster", "mc"}));
-    slurm->add_option("--emitter-sampling", args->emitterSampling, "mc: mis, mis-all, light or bsdf")
+    slurm->add_option("--emitter-sampling", args->emitterSampling,
+                      "mc: mis, mis-all, light or bsdf")
         ->check(CLI::IsMember({"mis", "mis-all", "light", "bsdf"}));
     addTextureFilterOption(slurm, args->textureFilter);
     slurm->add_option("--time-limit", args->timeLimit, "Refused, with the reason (use --spp)");

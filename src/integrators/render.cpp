@@ -87,11 +87,14 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                 for (int s = 0; s < spp; ++s) {
                     RayPacket packet;
                     for (int i = 0; i < n; ++i) {
-                        const Vec2 film = pixelSamplePosition(x0 + i, y, s, spp, options.seed, width);
+                        const Vec2 film =
+                            pixelSamplePosition(x0 + i, y, s, spp, options.seed, width);
                         const CameraRay ray = camera.ray(film.x, film.y);
-                        packet.set(i, ray.origin, ray.direction, std::numeric_limits<double>::infinity());
+                        packet.set(i, ray.origin, ray.direction,
+                                   std::numeric_limits<double>::infinity());
                     }
-                    integrator.radiance(packet, context, plan.footprints ? corners.data() : nullptr, L);
+                    integrator.radiance(packet, context,
+                                        plan.footprints ? corners.data() : nullptr, L);
                     for (int i = 0; i < n; ++i) {
                         const auto k = static_cast<std::size_t>(i);
                         // guard: NaN/Inf never reaches the film (docs/design.md)
@@ -105,8 +108,9 @@ RenderResult renderWhitted(const Scene& scene, const Accel& accel, const Plan& p
                 }
                 for (int i = 0; i < n; ++i) {
                     const auto k = static_cast<std::size_t>(i);
-                    result.image.set(x0 + i - window.x0, y - window.y0,
-                                     kept[k] > 0 ? sum[k] / static_cast<double>(kept[k]) : Color(0.0));
+                    result.image.set(
+                        x0 + i - window.x0, y - window.y0,
+                        kept[k] > 0 ? sum[k] / static_cast<double>(kept[k]) : Color(0.0));
                 }
             }
         }

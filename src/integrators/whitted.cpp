@@ -47,7 +47,9 @@ class LaneSlots {
     T* get(int lane) { return (made_ >> lane) & 1u ? std::launder(slot(lane)) : nullptr; }
 
   private:
-    T* slot(int lane) { return reinterpret_cast<T*>(storage_[static_cast<std::size_t>(lane)].data()); }
+    T* slot(int lane) {
+        return reinterpret_cast<T*>(storage_[static_cast<std::size_t>(lane)].data());
+    }
     struct alignas(T) Slot : std::array<std::byte, sizeof(T)> {};
     std::array<Slot, kPacketSize> storage_;
     std::uint32_t made_ = 0;
@@ -349,7 +351,8 @@ void WhittedIntegrator::tracePacket(const PacketRays& rays, std::uint32_t active
         RayPacket shadow;
         for (int i = 0; i < kPacketSize; ++i) {
             const PendingLane* lane = pending.get(i);
-            if (!lane || !lane->deferred || !isActive(lane->direct.present, static_cast<int>(light)))
+            if (!lane || !lane->deferred ||
+                !isActive(lane->direct.present, static_cast<int>(light)))
                 continue;
             const LightContribution& c = lane->direct.contribution(light);
             shadow.set(i, (*lane->origins)(c), c.sample.wi, c.sample.distance);
@@ -370,8 +373,10 @@ void WhittedIntegrator::tracePacket(const PacketRays& rays, std::uint32_t active
             if (!pending.get(i)) continue;
             PendingLane& lane = *pending.get(i);
             if (lane.glass) {
-                if (lane.dielectric.reflected) spawned(reflected, reflecting, i, *lane.dielectric.reflected);
-                if (lane.dielectric.refracted) spawned(refracted, refracting, i, *lane.dielectric.refracted);
+                if (lane.dielectric.reflected)
+                    spawned(reflected, reflecting, i, *lane.dielectric.reflected);
+                if (lane.dielectric.refracted)
+                    spawned(refracted, refracting, i, *lane.dielectric.refracted);
                 continue;
             }
             if (lane.deferred)

@@ -293,7 +293,8 @@ double pdfBsdf(const Bsdf& bsdf, const ShadingPoint& point, const Vec3& wo, cons
                               // lobe's density; the smooth glass lobe has none.
                               const double w = b.transmission;
                               double pdf = 0.0;
-                              if (w < 1.0) pdf = (1.0 - w) * pdfPbrLobe(b.reflection, point, wo, wi);
+                              if (w < 1.0)
+                                  pdf = (1.0 - w) * pdfPbrLobe(b.reflection, point, wo, wi);
                               if (b.rough())
                                   pdf += w * pdfRoughGlassLobe(b, frame.toLocal(wo),
                                                                frame.toLocal(wi));
